@@ -1,0 +1,38 @@
+//! One module per subcommand: its clap arguments and its `run`.
+
+pub mod modes;
+pub mod params;
+pub mod roots;
+
+use std::path::PathBuf;
+
+use judder_model::Params;
+
+use crate::failure::{Failure, InputContext};
+
+/// `--params FILE`, shared by every command that needs a parameter set.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ParamsArg {
+    /// Parameter file (JSON, keys as in MODEL.md §2, e.g.
+    /// {"mechanical": {"ki": 5e6}, "thermal": {"mu": 0.4}}); keys not given keep
+    /// the paper's values. Default: the paper's Tables 1 and 2.
+    #[arg(long, value_name = "FILE")]
+    pub params: Option<PathBuf>,
+}
+
+impl ParamsArg {
+    /// The resolved, validated parameters.
+    pub fn load(&self) -> Result<Params, Failure> {
+        match &self.params {
+            Some(path) => judder_io::load_params(path).input(),
+            None => Ok(Params::paper()),
+        }
+    }
+}
+
+/// Prints a serialisable value as pretty JSON on stdout.
+pub fn print_json<T: serde::Serialize>(value: &T) -> Result<(), Failure> {
+    let text = serde_json::to_string_pretty(value).map_err(|e| Failure::Runtime(e.into()))?;
+    println!("{text}");
+    Ok(())
+}

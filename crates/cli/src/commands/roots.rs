@@ -1,0 +1,193 @@
+//! `judder roots`: every root of one strip at one speed.
+
+use judder_det::{
+    CharacteristicMatrix, DEFAULT_SIGMA_RANGE, DetError, Phasor, RootOptions, StripSolution, solve_strip,
+};
+use judder_model::ThermalRates;
+use serde::Serialize;
+
+use super::{ParamsArg, print_json};
+use crate::failure::{Failure, InputContext};
+use crate::table::Table;
+
+/// Every characteristic root of one hot-spot strip at one rotation speed.
+///
+/// Searches σ_min ≤ σ ≤ σ_max, N − ½ ≤ Im s < N + ½, counts the roots by the
+/// argument principle and finds them all; `certified` says the count is
+/// exact and every counted root was found. Each root is labelled in-phase or
+/// anti-phase (the thermal pair, by the relative phase of u_i and u_o) or
+/// mechanical, with its complex mode normalised to x1 = 1∠0° (Table 4).
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Rotation speed of the disc f, Hz (revolutions per second).
+    #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
+    speed_hz: f64,
+    /// Hot-spot number N (≥ 1): the strip N − ½ ≤ Im s < N + ½.
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
+    hot_spots: i64,
+    /// Smallest σ searched (dimensionless; growth rate = σ·2πf).
+    #[arg(long, value_name = "A", default_value_t = DEFAULT_SIGMA_RANGE.0, allow_negative_numbers = true)]
+    sigma_min: f64,
+    /// Largest σ searched.
+    #[arg(long, value_name = "B", default_value_t = DEFAULT_SIGMA_RANGE.1, allow_negative_numbers = true)]
+    sigma_max: f64,
+    /// Expansion rate α of Eq. (9), dimensionless (the paper's Fig. 6 uses 1).
+    #[arg(long, value_name = "X", default_value_t = 1.0, allow_negative_numbers = true)]
+    alpha: f64,
+    /// Shrinkage rate β of Eq. (9), dimensionless (the paper's Fig. 6 uses 1).
+    #[arg(long, value_name = "Y", default_value_t = 1.0, allow_negative_numbers = true)]
+    beta: f64,
+    #[command(flatten)]
+    params: ParamsArg,
+    /// Print JSON instead of tables.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Serialize)]
+struct RootsJson {
+    speed_hz: f64,
+    hot_spots: u32,
+    region: RegionJson,
+    count: usize,
+    certified: bool,
+    roots: Vec<RootJson>,
+}
+
+#[derive(Serialize)]
+struct RegionJson {
+    sigma_min: f64,
+    sigma_max: f64,
+    im_min: f64,
+    im_max: f64,
+}
+
+#[derive(Serialize)]
+struct RootJson {
+    sigma: f64,
+    im: f64,
+    growth_per_s: f64,
+    frequency_hz: f64,
+    branch: &'static str,
+    mode: ModeJson,
+}
+
+#[derive(Serialize)]
+struct ModeJson {
+    x1: PhasorJson,
+    x2: PhasorJson,
+    x3: PhasorJson,
+    u_i: PhasorJson,
+    u_o: PhasorJson,
+}
+
+#[derive(Serialize)]
+struct PhasorJson {
+    amplitude: f64,
+    phase_deg: f64,
+}
+
+impl From<Phasor> for PhasorJson {
+    fn from(p: Phasor) -> Self {
+        Self { amplitude: p.amplitude, phase_deg: p.phase_deg }
+    }
+}
+
+fn to_json(speed_hz: f64, strip: &StripSolution) -> RootsJson {
+    RootsJson {
+        speed_hz,
+        hot_spots: strip.hot_spots,
+        region: RegionJson {
+            sigma_min: strip.region.sigma_min,
+            sigma_max: strip.region.sigma_max,
+            im_min: strip.region.im_min,
+            im_max: strip.region.im_max,
+        },
+        count: strip.count,
+        certified: strip.certified,
+        roots: strip
+            .roots
+            .iter()
+            .map(|r| RootJson {
+                sigma: r.s.re,
+                im: r.s.im,
+                growth_per_s: r.growth_per_s,
+                frequency_hz: r.frequency_hz,
+                branch: r.branch.name(),
+                mode: ModeJson {
+                    x1: r.mode.x1.into(),
+                    x2: r.mode.x2.into(),
+                    x3: r.mode.x3.into(),
+                    u_i: r.mode.u_i.into(),
+                    u_o: r.mode.u_o.into(),
+                },
+            })
+            .collect(),
+    }
+}
+
+/// The hot-spot number as a strip index, with the library's message.
+pub fn hot_spots(n: i64) -> Result<u32, Failure> {
+    if n < 1 {
+        return Err(DetError::HotSpots(n)).input();
+    }
+    if n > judder_det::MAX_HOT_SPOTS {
+        return Err(DetError::HotSpotsTooLarge(n)).input();
+    }
+    Ok(n as u32)
+}
+
+pub fn run(args: &Args) -> Result<(), Failure> {
+    let params = args.params.load()?;
+    let n = hot_spots(args.hot_spots)?;
+    let rates = ThermalRates { alpha: args.alpha, beta: args.beta };
+    let matrix = CharacteristicMatrix::new(&params.mechanical, args.speed_hz, rates).input()?;
+    let strip =
+        solve_strip(&matrix, n, (args.sigma_min, args.sigma_max), &[], &RootOptions::default()).input()?;
+    if args.json {
+        return print_json(&to_json(args.speed_hz, &strip));
+    }
+    let r = &strip.region;
+    println!(
+        "{} Hz, N = {}: σ in [{}, {}], Im s in [{}, {}): {} root{}, {}",
+        args.speed_hz,
+        n,
+        r.sigma_min,
+        r.sigma_max,
+        r.im_min,
+        r.im_max,
+        strip.count,
+        if strip.count == 1 { "" } else { "s" },
+        if strip.certified {
+            "count certified by the argument principle"
+        } else {
+            "NOT certified: the count could not be established"
+        }
+    );
+    let mut roots = Table::new(&["branch", "sigma", "Im s", "growth 1/s", "frequency Hz", "stable"]);
+    for root in &strip.roots {
+        roots.row(vec![
+            root.branch.name().into(),
+            format!("{:.9}", root.s.re),
+            format!("{:.9}", root.s.im),
+            format!("{:.6}", root.growth_per_s),
+            format!("{:.4}", root.frequency_hz),
+            if root.s.re < 0.0 { "yes" } else { "NO (judder)" }.into(),
+        ]);
+    }
+    print!("{}", roots.render());
+    println!("\nComplex modes, normalised to x1 = 1∠0° (amplitude∠phase in degrees):");
+    let phasor = |p: Phasor| format!("{:.4}∠{:.2}°", p.amplitude, p.phase_deg);
+    let mut modes = Table::new(&["branch", "x2", "x3", "u_i", "u_o"]);
+    for root in &strip.roots {
+        modes.row(vec![
+            root.branch.name().into(),
+            phasor(root.mode.x2),
+            phasor(root.mode.x3),
+            phasor(root.mode.u_i),
+            phasor(root.mode.u_o),
+        ]);
+    }
+    print!("{}", modes.render());
+    Ok(())
+}

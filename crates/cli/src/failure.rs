@@ -1,0 +1,45 @@
+//! The two ways a command fails, and how each is reported.
+
+use std::process::ExitCode;
+
+/// A failed command: bad input (exit 2) or a failure while running (exit 1).
+#[derive(Debug)]
+pub enum Failure {
+    /// The input is wrong: flags, values, files. Exit code 2.
+    Input(anyhow::Error),
+    /// Something went wrong while running. Exit code 1.
+    Runtime(anyhow::Error),
+}
+
+impl Failure {
+    /// Prints `judder: error: …` as one line and returns the exit code.
+    pub fn report(self) -> ExitCode {
+        let (error, code) = match self {
+            Failure::Input(e) => (e, 2),
+            Failure::Runtime(e) => (e, 1),
+        };
+        // The chain of causes, skipping any a message already quotes.
+        let mut message = error.to_string();
+        for cause in error.chain().skip(1) {
+            let text = cause.to_string();
+            if !message.contains(&text) {
+                message = format!("{message}: {text}");
+            }
+        }
+        let message = message.replace('\n', " ");
+        eprintln!("judder: error: {message}");
+        ExitCode::from(code)
+    }
+}
+
+/// Marks any error as bad input.
+pub trait InputContext<T> {
+    /// Wraps the error as [`Failure::Input`].
+    fn input(self) -> Result<T, Failure>;
+}
+
+impl<T, E: Into<anyhow::Error>> InputContext<T> for Result<T, E> {
+    fn input(self) -> Result<T, Failure> {
+        self.map_err(|e| Failure::Input(e.into()))
+    }
+}

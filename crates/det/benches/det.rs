@@ -1,0 +1,43 @@
+//! Benchmarks of the characteristic determinant (issue 2 targets):
+//! one evaluation of ln det A with its logarithmic derivative (≤ 150 ns) and
+//! one certified all-roots strip (≤ 50 µs), on the paper's operating point
+//! 41.39 Hz, N = 10 (Fig. 6 / Table 4).
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use judder_det::{CharacteristicMatrix, DEFAULT_SIGMA_RANGE, Region, RootOptions, find_roots, solve_strip};
+use judder_model::{MechanicalParams, ThermalRates};
+use num_complex::Complex64;
+
+fn paper_point() -> CharacteristicMatrix {
+    CharacteristicMatrix::new(&MechanicalParams::paper(), 41.39, ThermalRates::UNIT).unwrap()
+}
+
+fn evaluation(c: &mut Criterion) {
+    let matrix = paper_point();
+    let s = Complex64::new(0.0065, 10.0058);
+    c.bench_function("evaluate (closed form, with ln det)", |b| b.iter(|| matrix.evaluate(black_box(s))));
+    c.bench_function("log_derivative (closed form)", |b| b.iter(|| matrix.log_derivative(black_box(s))));
+    c.bench_function("log_derivative (faer LU)", |b| b.iter(|| matrix.log_derivative_faer(black_box(s))));
+    c.bench_function("null_vector", |b| b.iter(|| matrix.null_vector(black_box(s))));
+}
+
+fn strip(c: &mut Criterion) {
+    let matrix = paper_point();
+    let options = RootOptions::default();
+    let region = Region::strip(10, DEFAULT_SIGMA_RANGE.0, DEFAULT_SIGMA_RANGE.1).unwrap();
+    c.bench_function("certified roots, strip N=10 at 41.39 Hz", |b| {
+        b.iter(|| find_roots(&matrix, black_box(&region), &[], &options))
+    });
+    c.bench_function("solve_strip (roots + modes + branches), N=10", |b| {
+        b.iter(|| solve_strip(&matrix, black_box(10), DEFAULT_SIGMA_RANGE, &[], &options).unwrap())
+    });
+    let low = Region::strip(3, DEFAULT_SIGMA_RANGE.0, DEFAULT_SIGMA_RANGE.1).unwrap();
+    c.bench_function("certified roots, strip N=3 at 41.39 Hz", |b| {
+        b.iter(|| find_roots(&matrix, black_box(&low), &[], &options))
+    });
+}
+
+criterion_group!(benches, evaluation, strip);
+criterion_main!(benches);

@@ -1,0 +1,120 @@
+//! The characteristic determinant of the hot-judder delay system and its
+//! certified roots.
+//!
+//! [`CharacteristicMatrix`] forms A(s) of MODEL.md §5 for one operating point
+//! (rotation speed, thermal rates α, β) and evaluates ln det A and the
+//! logarithmic derivative tr(A⁻¹ dA/ds) without overflow. [`find_roots`]
+//! returns every root in a rectangle with a count certified by the argument
+//! principle; [`solve_strip`] does so for the strip of one hot-spot number and
+//! labels each root's [`Branch`] and [`ComplexMode`].
+//!
+//! s is dimensionless (time scaled by the rotation, one revolution = 2π):
+//! σ·ω is the growth rate in 1/s and Im(s)·f the vibration frequency in Hz.
+//! This crate does no I/O.
+
+mod branch;
+pub mod contour;
+mod error;
+mod lu;
+mod matrix;
+pub mod newton;
+mod region;
+mod roots;
+
+pub use branch::{Branch, ComplexMode, Phasor, THERMAL_LOOP_BOUND, classify};
+pub use error::DetError;
+pub use matrix::{CharacteristicMatrix, DIM, Evaluation};
+pub use newton::{LogDerivative, NewtonOptions, NewtonResult, Termination};
+pub use region::{Edge, Region};
+pub use roots::{RootOptions, RootSet, SolveStats, find_roots, sort_roots};
+
+use num_complex::Complex64;
+
+/// Largest hot-spot number accepted. Beyond a few thousand the neutral chain
+/// of roots (real part ~ ln|s|/2π) dominates and the model says nothing
+/// useful about pad/disc contact (MODEL.md §5).
+pub const MAX_HOT_SPOTS: i64 = 10_000;
+
+/// Default search range of σ for a strip, MODEL.md §5 and the CLI contract.
+pub const DEFAULT_SIGMA_RANGE: (f64, f64) = (-0.5, 0.5);
+
+/// One root of a strip with everything a user reads off it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StripRoot {
+    /// The root s = σ + iN, dimensionless.
+    pub s: Complex64,
+    /// Growth rate σω, 1/s.
+    pub growth_per_s: f64,
+    /// Vibration (judder) frequency Im(s)·f, Hz.
+    pub frequency_hz: f64,
+    /// Thermal in-phase, thermal anti-phase, or mechanical.
+    pub branch: Branch,
+    /// Complex mode normalised to x1 = 1∠0°.
+    pub mode: ComplexMode,
+}
+
+/// All roots of the strip of one hot-spot number.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StripSolution {
+    /// Hot-spot number N.
+    pub hot_spots: u32,
+    /// The rectangle searched: σ range × [N − ½, N + ½).
+    pub region: Region,
+    /// Roots in the region by the argument principle.
+    pub count: usize,
+    /// Whether the count is certified and all its roots were found.
+    pub certified: bool,
+    /// Roots sorted by σ, largest first.
+    pub roots: Vec<StripRoot>,
+    /// Work done.
+    pub stats: SolveStats,
+}
+
+impl StripSolution {
+    /// The root of the given branch, if the strip has one.
+    pub fn branch(&self, branch: Branch) -> Option<&StripRoot> {
+        self.roots.iter().find(|r| r.branch == branch)
+    }
+
+    /// The rightmost root (largest σ).
+    pub fn rightmost(&self) -> Option<&StripRoot> {
+        self.roots.first()
+    }
+}
+
+/// Every root of the strip N − ½ ≤ Im s < N + ½, σ_min ≤ σ ≤ σ_max, certified,
+/// classified and with its complex mode. `hints` are optional seeds (e.g.
+/// from continuation) tried before the argument-principle ones.
+pub fn solve_strip(
+    matrix: &CharacteristicMatrix,
+    hot_spots: u32,
+    sigma_range: (f64, f64),
+    hints: &[Complex64],
+    options: &RootOptions,
+) -> Result<StripSolution, DetError> {
+    let region = Region::strip(hot_spots, sigma_range.0, sigma_range.1)?;
+    let set = find_roots(matrix, &region, hints, options);
+    let modes: Vec<ComplexMode> = set.roots.iter().map(|&s| ComplexMode::at(matrix, s)).collect();
+    let branches = classify(matrix, &set.roots, &modes);
+    let roots = set
+        .roots
+        .iter()
+        .zip(modes)
+        .zip(branches)
+        .map(|((&s, mode), branch)| StripRoot {
+            s,
+            growth_per_s: matrix.growth_per_s(s),
+            frequency_hz: matrix.frequency_hz(s),
+            branch,
+            mode,
+        })
+        .collect();
+    Ok(StripSolution {
+        hot_spots,
+        region,
+        count: set.count,
+        certified: set.certified,
+        roots,
+        stats: set.stats,
+    })
+}

@@ -1,0 +1,440 @@
+//! The characteristic matrix A(s) of MODEL.md §5 and its derivative.
+
+use std::f64::consts::TAU;
+
+use judder_model::{MechanicalParams, ThermalRates};
+use num_complex::Complex64;
+
+use crate::DetError;
+use crate::lu::{self, Dense};
+
+/// f'/f, infinite (not NaN) at an exact zero of f.
+fn log_ratio(df: Complex64, f: Complex64) -> Complex64 {
+    if f == Complex64::default() { Complex64::new(f64::INFINITY, 0.0) } else { df / f }
+}
+
+/// Number of unknowns (X1, X2, X3, Ui, Uo).
+pub const DIM: usize = 5;
+
+/// The value of the characteristic function at one point, in a form that
+/// cannot overflow.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Evaluation {
+    /// Logarithmic derivative (det A)'/det A = tr(A⁻¹ dA/ds), dimensionless
+    /// (s is dimensionless). Infinite when s is an exact root.
+    pub log_derivative: Complex64,
+    /// Natural logarithm of det A: `re` = ln|det A|, `im` = arg det A in
+    /// (−π, π]. det A carries units of (N/m)³; `re` is −∞ at an exact root.
+    pub ln_det: Complex64,
+}
+
+impl Evaluation {
+    /// Whether s is (to the last bit) a root: a pivot of the LU vanished.
+    pub fn is_exact_root(&self) -> bool {
+        self.ln_det.re == f64::NEG_INFINITY
+    }
+}
+
+/// A(s; ω, α, β) for one operating point: the 5×5 matrix of the
+/// Laplace-transformed delay equations (10)–(14) in the scaled time τ = ωt,
+/// so that one revolution is 2π and a root s = σ + iN has N oscillations per
+/// revolution (MODEL.md §5).
+///
+/// Internally the thermal columns are scaled by 1/max(1, β|e^{−2πs}|), so
+/// neither A nor its determinant overflows for any finite s; the scaling is a
+/// similarity of A⁻¹ dA/ds and leaves the logarithmic derivative unchanged.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CharacteristicMatrix {
+    params: MechanicalParams,
+    rates: ThermalRates,
+    /// Rotation frequency f, Hz.
+    speed_hz: f64,
+    /// Angular speed ω = 2πf, rad/s.
+    omega: f64,
+}
+
+/// The dynamic stiffnesses of one evaluation point, N/m.
+struct Stiffnesses {
+    /// ci·p + ki.
+    inner: Complex64,
+    /// co·p + ko.
+    outer: Complex64,
+}
+
+impl CharacteristicMatrix {
+    /// A(s) at rotation speed `speed_hz` (Hz) with expansion and shrinkage
+    /// rates `rates`. Validates all inputs.
+    pub fn new(params: &MechanicalParams, speed_hz: f64, rates: ThermalRates) -> Result<Self, DetError> {
+        params.validate()?;
+        rates.validate()?;
+        if !(speed_hz.is_finite() && speed_hz > 0.0) {
+            return Err(DetError::Speed(speed_hz));
+        }
+        Ok(Self { params: *params, rates, speed_hz, omega: TAU * speed_hz })
+    }
+
+    /// Rotation frequency f, Hz.
+    pub fn speed_hz(&self) -> f64 {
+        self.speed_hz
+    }
+
+    /// Angular speed ω = 2πf, rad/s.
+    pub fn omega(&self) -> f64 {
+        self.omega
+    }
+
+    /// The mechanical parameters.
+    pub fn params(&self) -> &MechanicalParams {
+        &self.params
+    }
+
+    /// The thermal rates α, β.
+    pub fn rates(&self) -> ThermalRates {
+        self.rates
+    }
+
+    fn stiffnesses(&self, p: Complex64) -> Stiffnesses {
+        let m = &self.params;
+        Stiffnesses { inner: p * m.ci + m.ki, outer: p * m.co + m.ko }
+    }
+
+    /// The delay factor βe^{−2πs} divided by the column scale c, and ln c,
+    /// with c = max(1, β|e^{−2πs}|).
+    fn scaled_delay(&self, s: Complex64) -> (Complex64, f64) {
+        let ln_magnitude = self.rates.beta.ln() - TAU * s.re;
+        let ln_scale = ln_magnitude.max(0.0);
+        let phase = -TAU * s.im;
+        (Complex64::from_polar((ln_magnitude - ln_scale).exp(), phase), ln_scale)
+    }
+
+    /// Fills Ã = A C⁻¹ and dÃ/ds = (dA/ds) C⁻¹ with C = diag(1, 1, 1, c, c);
+    /// returns ln c.
+    fn fill(&self, s: Complex64, a: &mut Dense, da: &mut Dense) -> f64 {
+        let m = &self.params;
+        let w = self.omega;
+        let p = s * w;
+        let p2 = p * p;
+        let Stiffnesses { inner: ki, outer: ko } = self.stiffnesses(p);
+        let av = self.rates.alpha * m.v;
+        let (e, ln_scale) = self.scaled_delay(s);
+        let inv_scale = (-ln_scale).exp();
+        let zero = Complex64::new(0.0, 0.0);
+
+        // Mechanical block: rows (10)–(12), columns x1..x3.
+        let a11 = p2 * m.m1 + p * (m.c1 + m.ci + m.c2) + (m.k1 + m.ki + m.k2);
+        let a12 = -(p * m.c2 + m.k2);
+        let a22 = p2 * m.m2 + p * (m.co + m.c2) + (m.ko + m.k2);
+        let a33 = p2 * m.m3 + p * (m.c3 + m.ci + m.co) + (m.k3 + m.ki + m.ko);
+        let d11 = (p * (2.0 * m.m1) + (m.c1 + m.ci + m.c2)) * w;
+        let d12 = Complex64::new(-m.c2 * w, 0.0);
+        let d13 = Complex64::new(-m.ci * w, 0.0);
+        let d22 = (p * (2.0 * m.m2) + (m.co + m.c2)) * w;
+        let d23 = Complex64::new(-m.co * w, 0.0);
+        let d33 = (p * (2.0 * m.m3) + (m.c3 + m.ci + m.co)) * w;
+
+        // Delayed feedback, scaled: ê·K and its derivative ê(−2πK + c·ω).
+        let eki = e * ki;
+        let eko = e * ko;
+        let deki = e * (ki * -TAU + m.ci * w);
+        let deko = e * (ko * -TAU + m.co * w);
+        // Thermal diagonal (1 − βE(1 + αvK))/c and its derivative.
+        let t44 = inv_scale - e * (ki * av + 1.0);
+        let t55 = inv_scale - e * (ko * av + 1.0);
+        let dt44 = -(e * ((ki * av + 1.0) * -TAU + av * m.ci * w));
+        let dt55 = -(e * ((ko * av + 1.0) * -TAU + av * m.co * w));
+
+        *a = [
+            [a11, a12, -ki, -eki, zero],
+            [a12, a22, -ko, zero, eko],
+            [-ki, -ko, a33, eki, -eko],
+            [ki * av, zero, -ki * av, t44, zero],
+            [zero, -ko * av, ko * av, zero, t55],
+        ];
+        let dai = Complex64::new(av * m.ci * w, 0.0);
+        let dao = Complex64::new(av * m.co * w, 0.0);
+        *da = [
+            [d11, d12, d13, -deki, zero],
+            [d12, d22, d23, zero, deko],
+            [d13, d23, d33, deki, -deko],
+            [dai, zero, -dai, dt44, zero],
+            [zero, -dao, dao, zero, dt55],
+        ];
+        ln_scale
+    }
+
+    /// A(s) itself, entries in N/m (rows 10–12) and dimensionless (rows 13, 14).
+    ///
+    /// Overflows (to ±∞) only for σ < about −110, where e^{−2πσ} exceeds
+    /// f64; use [`Self::evaluate`] for anything numerical.
+    pub fn matrix(&self, s: Complex64) -> Dense {
+        let (mut a, mut da) = ([[Complex64::default(); DIM]; DIM], [[Complex64::default(); DIM]; DIM]);
+        let ln_scale = self.fill(s, &mut a, &mut da);
+        unscale_columns(&mut a, ln_scale);
+        a
+    }
+
+    /// dA/ds, the analytic derivative of every entry of [`Self::matrix`].
+    pub fn derivative(&self, s: Complex64) -> Dense {
+        let (mut a, mut da) = ([[Complex64::default(); DIM]; DIM], [[Complex64::default(); DIM]; DIM]);
+        let ln_scale = self.fill(s, &mut a, &mut da);
+        unscale_columns(&mut da, ln_scale);
+        da
+    }
+
+    /// ln det A(s) and the logarithmic derivative (det A)'/det A, from the
+    /// closed form of [`Self::scaled_det`].
+    pub fn evaluate(&self, s: Complex64) -> Evaluation {
+        let (f, df, ln_scale) = self.scaled_det(s);
+        let ln_det = if f == Complex64::default() {
+            Complex64::new(f64::NEG_INFINITY, 0.0)
+        } else {
+            let mut ln = f.ln();
+            ln.re += 2.0 * ln_scale;
+            ln
+        };
+        Evaluation { log_derivative: log_ratio(df, f), ln_det }
+    }
+
+    /// The logarithmic derivative alone, without forming ln det A: the
+    /// integrand of the argument principle.
+    pub fn log_derivative(&self, s: Complex64) -> Complex64 {
+        let (f, df, _) = self.scaled_det(s);
+        log_ratio(df, f)
+    }
+
+    /// det A(s)/c² and its derivative d/ds (det A)/c², with c = max(1, β|e^{−2πs}|)
+    /// held constant, and ln c.
+    ///
+    /// Eliminating the two thermal unknowns (Schur complement on the 3×3
+    /// mechanical block A₁₁ of rows/columns 10–12) and applying Jacobi's
+    /// identity to the 2×2 minor of adj A₁₁ gives the entire closed form
+    ///
+    /// det A = Δ·tᵢ·tₒ + gₒ·tᵢ·Qₒₒ + gᵢ·tₒ·Qᵢᵢ + gᵢ·gₒ·R
+    ///
+    /// with Δ = det A₁₁, Q_ab = w_aᵀ adj(A₁₁) w_b for w_i = (1, 0, −1),
+    /// w_o = (0, 1, −1), R = (1,1,1) A₁₁ (1,1,1)ᵀ = (m1+m2+m3)p² + C1 + C3,
+    /// t = 1 − βE(1 + αv·K) and g = αvβE·K² per side. No division, so no
+    /// singularity where A₁₁ or t vanish; the tests check it against faer's
+    /// LU of the full 5×5 matrix. About 4× cheaper than a 5×5 LU with the
+    /// trace tr(A⁻¹ dA/ds) (benches/det.rs).
+    fn scaled_det(&self, s: Complex64) -> (Complex64, Complex64, f64) {
+        let m = &self.params;
+        let w = self.omega;
+        let p = s * w;
+        let p2 = p * p;
+        let av = self.rates.alpha * m.v;
+        let (e, ln_scale) = self.scaled_delay(s);
+        let inv_scale = (-ln_scale).exp();
+
+        let ki = p * m.ci + m.ki;
+        let ko = p * m.co + m.ko;
+        let dki = m.ci * w;
+        let dko = m.co * w;
+
+        // A₁₁ = [[a, b, c], [b, d, e], [c, e, g]] and its derivative
+        // (b', c', e' are real constants).
+        let a = p2 * m.m1 + p * (m.c1 + m.ci + m.c2) + (m.k1 + m.ki + m.k2);
+        let b = -(p * m.c2 + m.k2);
+        let c = -ki;
+        let d = p2 * m.m2 + p * (m.co + m.c2) + (m.ko + m.k2);
+        let ee = -ko;
+        let g = p2 * m.m3 + p * (m.c3 + m.ci + m.co) + (m.k3 + m.ki + m.ko);
+        let da = (p * (2.0 * m.m1) + (m.c1 + m.ci + m.c2)) * w;
+        let db = -m.c2 * w;
+        let dc = -dki;
+        let dd = (p * (2.0 * m.m2) + (m.co + m.c2)) * w;
+        let de = -dko;
+        let dg = (p * (2.0 * m.m3) + (m.c3 + m.ci + m.co)) * w;
+
+        // Adjugate (symmetric) and its derivative.
+        let adj11 = d * g - ee * ee;
+        let adj22 = a * g - c * c;
+        let adj33 = a * d - b * b;
+        let adj12 = c * ee - b * g;
+        let adj13 = b * ee - c * d;
+        let adj23 = b * c - a * ee;
+        let dadj11 = dd * g + d * dg - ee * (2.0 * de);
+        let dadj22 = da * g + a * dg - c * (2.0 * dc);
+        let dadj33 = da * d + a * dd - b * (2.0 * db);
+        let dadj13 = ee * db + b * de - (c * dd + d * dc);
+        let dadj23 = c * db + b * dc - (a * de + ee * da);
+
+        // Δ = det A₁₁ (cofactor expansion); Δ' = Σ adj_ij A'_ij (Jacobi).
+        let delta = a * adj11 + b * adj12 + c * adj13;
+        let ddelta = da * adj11 + dd * adj22 + dg * adj33 + 2.0 * (adj12 * db + adj13 * dc + adj23 * de);
+        let q_ii = adj11 + adj33 - 2.0 * adj13;
+        let q_oo = adj22 + adj33 - 2.0 * adj23;
+        let dq_ii = dadj11 + dadj33 - 2.0 * dadj13;
+        let dq_oo = dadj22 + dadj33 - 2.0 * dadj23;
+        let r = p2 * (m.m1 + m.m2 + m.m3) + p * (m.c1 + m.c3) + (m.k1 + m.k3);
+        let dr = (p * (2.0 * (m.m1 + m.m2 + m.m3)) + (m.c1 + m.c3)) * w;
+
+        // Thermal factors, scaled by 1/c: t = 1/c − ê(1 + αvK), g = αv·ê·K²,
+        // with dê/ds = −2π ê.
+        let one_plus_i = ki * av + 1.0;
+        let one_plus_o = ko * av + 1.0;
+        let t_i = inv_scale - e * one_plus_i;
+        let t_o = inv_scale - e * one_plus_o;
+        let dt_i = e * (one_plus_i * TAU - av * dki);
+        let dt_o = e * (one_plus_o * TAU - av * dko);
+        let eav = e * av;
+        let g_i = eav * ki * ki;
+        let g_o = eav * ko * ko;
+        let dg_i = eav * ki * (ki * -TAU + 2.0 * dki);
+        let dg_o = eav * ko * (ko * -TAU + 2.0 * dko);
+
+        let tt = t_i * t_o;
+        let gg = g_i * g_o;
+        let f = delta * tt + g_o * t_i * q_oo + g_i * t_o * q_ii + gg * r;
+        let df = ddelta * tt
+            + delta * (dt_i * t_o + t_i * dt_o)
+            + (dg_o * t_i + g_o * dt_i) * q_oo
+            + g_o * t_i * dq_oo
+            + (dg_i * t_o + g_i * dt_o) * q_ii
+            + g_i * t_o * dq_ii
+            + (dg_i * g_o + g_i * dg_o) * r
+            + gg * dr;
+        (f, df, ln_scale)
+    }
+
+    /// The same logarithmic derivative through faer's dense partial-pivoting
+    /// LU: the reference the fast path is tested and benchmarked against.
+    pub fn log_derivative_faer(&self, s: Complex64) -> Complex64 {
+        let mut a = [[Complex64::default(); DIM]; DIM];
+        let mut da = [[Complex64::default(); DIM]; DIM];
+        self.fill(s, &mut a, &mut da);
+        let a = faer::Mat::<Complex64>::from_fn(DIM, DIM, |i, j| a[i][j]);
+        let mut x = faer::Mat::<Complex64>::from_fn(DIM, DIM, |i, j| da[i][j]);
+        use faer::linalg::solvers::SolveCore;
+        a.partial_piv_lu().solve_in_place_with_conj(faer::Conj::No, x.as_mut());
+        (0..DIM).map(|i| x[(i, i)]).sum()
+    }
+
+    /// A null vector of A(s), (X1, X2, X3, Ui, Uo) in metres up to a common
+    /// complex factor, by complete-pivoting elimination (faer's SVD gives the
+    /// same vector and is the cross-check in the tests; this is ~50× faster,
+    /// which matters when every cell of a sweep is classified). Meaningful at
+    /// a root; also returns |last pivot|/|first pivot| of the row-equilibrated
+    /// matrix, ~1e-16 at a well-resolved root.
+    pub fn null_vector(&self, s: Complex64) -> ([Complex64; DIM], f64) {
+        let mut a = [[Complex64::default(); DIM]; DIM];
+        let mut da = [[Complex64::default(); DIM]; DIM];
+        let ln_scale = self.fill(s, &mut a, &mut da);
+        let (mut x, ratio) = lu::null_vector(&mut a);
+        // Undo the column scaling: Ã x̃ = 0 with Ã = A C⁻¹ gives A (C⁻¹ x̃) = 0.
+        let inv_scale = (-ln_scale).exp();
+        x[3] *= inv_scale;
+        x[4] *= inv_scale;
+        (x, ratio)
+    }
+
+    /// The thermal loop factors d_i = 1 − βe^{−2πs}(1 + αv·Ki) and
+    /// d_o = 1 − βe^{−2πs}(1 + αv·Ko), dimensionless: zero at the roots of the
+    /// uncoupled thermal delay equation, and small at the thermal roots of
+    /// the coupled system (used to tell thermal from mechanical roots).
+    pub fn thermal_loop_factors(&self, s: Complex64) -> (Complex64, Complex64) {
+        let p = s * self.omega;
+        let Stiffnesses { inner, outer } = self.stiffnesses(p);
+        let av = self.rates.alpha * self.params.v;
+        let e = Complex64::from_polar(self.rates.beta * (-TAU * s.re).exp(), -TAU * s.im);
+        (1.0 - e * (inner * av + 1.0), 1.0 - e * (outer * av + 1.0))
+    }
+
+    /// Growth rate σω of a root s, 1/s.
+    pub fn growth_per_s(&self, s: Complex64) -> f64 {
+        s.re * self.omega
+    }
+
+    /// Vibration frequency Im(s)·f of a root s, Hz.
+    pub fn frequency_hz(&self, s: Complex64) -> f64 {
+        s.im * self.speed_hz
+    }
+}
+
+fn unscale_columns(m: &mut Dense, ln_scale: f64) {
+    if ln_scale > 0.0 {
+        let c = ln_scale.exp();
+        for row in m.iter_mut() {
+            row[3] *= c;
+            row[4] *= c;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn paper(speed_hz: f64) -> CharacteristicMatrix {
+        CharacteristicMatrix::new(&MechanicalParams::paper(), speed_hz, ThermalRates::UNIT).unwrap()
+    }
+
+    fn faer_det(m: &Dense) -> Complex64 {
+        let mat = faer::Mat::<Complex64>::from_fn(DIM, DIM, |i, j| m[i][j]);
+        mat.determinant()
+    }
+
+    #[test]
+    fn closed_form_matches_faer_lu() {
+        let mut asym = MechanicalParams::paper();
+        asym.ci = 80.0;
+        asym.ko = 4.1e6;
+        let rates = ThermalRates { alpha: 1.00002, beta: 0.99997 };
+        for (params, speed) in [(MechanicalParams::paper(), 41.39), (asym, 17.3)] {
+            let m = CharacteristicMatrix::new(&params, speed, rates).unwrap();
+            for s in [
+                Complex64::new(0.0065, 10.0058),
+                Complex64::new(-0.31, 9.66),
+                Complex64::new(0.4, 1.2),
+                Complex64::new(-2.5, 27.4),
+                Complex64::new(3.0, -5.0),
+            ] {
+                let fast = m.log_derivative(s);
+                let reference = m.log_derivative_faer(s);
+                assert!(
+                    (fast - reference).norm() < 1e-9 * reference.norm().max(1.0),
+                    "{s}: {fast} vs {reference}"
+                );
+                let det = faer_det(&m.matrix(s));
+                let ln = m.evaluate(s).ln_det;
+                assert!((ln.re - det.norm().ln()).abs() < 1e-9, "{s}");
+                let dphase = (ln.im - det.arg()).rem_euclid(TAU);
+                assert!(dphase.min(TAU - dphase) < 1e-9, "{s}");
+            }
+        }
+    }
+
+    #[test]
+    fn derivative_matches_central_differences() {
+        let m = paper(41.39);
+        let s = Complex64::new(0.1, 7.3);
+        let h = 1e-6;
+        let a_plus = m.matrix(s + h);
+        let a_minus = m.matrix(s - h);
+        let da = m.derivative(s);
+        for i in 0..DIM {
+            for j in 0..DIM {
+                let fd = (a_plus[i][j] - a_minus[i][j]) / (2.0 * h);
+                assert!((fd - da[i][j]).norm() <= 1e-6 * da[i][j].norm().max(1.0), "({i},{j})");
+            }
+        }
+    }
+
+    #[test]
+    fn no_overflow_far_left_or_far_out() {
+        let m = paper(41.39);
+        for s in [Complex64::new(-150.0, 3.0), Complex64::new(0.2, 9000.0), Complex64::new(60.0, 0.5)] {
+            let e = m.evaluate(s);
+            assert!(e.log_derivative.re.is_finite() && e.log_derivative.im.is_finite(), "{s}: {e:?}");
+            assert!(e.ln_det.re.is_finite(), "{s}: {e:?}");
+        }
+    }
+
+    #[test]
+    fn rejects_bad_speed() {
+        let p = MechanicalParams::paper();
+        for bad in [0.0, -3.0, f64::NAN, f64::INFINITY] {
+            assert!(CharacteristicMatrix::new(&p, bad, ThermalRates::UNIT).is_err());
+        }
+    }
+}

@@ -1,0 +1,415 @@
+//! Every root in a rectangle, with a count certified by the argument principle.
+//!
+//! 1. Integrate the argument-principle moments on the rectangle; if a root
+//!    lies on or near an edge, move that edge outwards and try again (the
+//!    roots found are filtered back to the requested rectangle at the end,
+//!    so growing the contour never loses a root).
+//! 2. Seeds: any caller hints (e.g. continuation predictions) first, then the
+//!    zeros of the polynomial whose power sums are the moments.
+//! 3. Polish every seed by Newton on f deflated by the roots already found.
+//! 4. Certify: as many distinct roots as the count, all inside the contour,
+//!    and their power sums equal to the moments. Otherwise split the
+//!    rectangle (off-centre, so that a split line does not run through the
+//!    thermal pair near Im s = N) and solve the halves, whose counts must add
+//!    up to the parent's.
+
+use num_complex::Complex64;
+
+use crate::contour::{self, ContourIntegrals, ContourOptions, MAX_MOMENT};
+use crate::newton::{self, LogDerivative, NewtonOptions};
+use crate::region::Region;
+
+/// Settings of [`find_roots`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RootOptions {
+    /// Quadrature of the argument-principle integrals.
+    pub contour: ContourOptions,
+    /// Newton polishing.
+    pub newton: NewtonOptions,
+    /// Deepest recursive subdivision of the rectangle. Default 12.
+    pub max_depth: u32,
+    /// Tolerance on |Σζ_jᵏ − μ_k| in the certificate (ζ normalised to the
+    /// contour, |ζ| ≤ √2). Default 1e-6: the moments are accurate to ~1e-9,
+    /// and a missing or foreign root changes a power sum by O(|ζ|ᵏ).
+    pub power_sum_tolerance: f64,
+}
+
+impl Default for RootOptions {
+    fn default() -> Self {
+        Self {
+            contour: ContourOptions::default(),
+            newton: NewtonOptions::default(),
+            max_depth: 12,
+            power_sum_tolerance: 1e-6,
+        }
+    }
+}
+
+/// Work done by a solve: evaluation counts for benchmarks and summaries.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct SolveStats {
+    /// Evaluations of f'/f on contours.
+    pub contour_evaluations: usize,
+    /// Evaluations of f'/f in Newton iterations.
+    pub newton_evaluations: usize,
+    /// Newton steps.
+    pub newton_iterations: usize,
+    /// Rectangles integrated successfully.
+    pub contours: usize,
+    /// Contours refused because a root lay near an edge (and moved).
+    pub contour_moves: usize,
+    /// Rectangles split in two.
+    pub subdivisions: usize,
+}
+
+impl SolveStats {
+    /// Adds another solve's counts.
+    pub fn add(&mut self, other: &SolveStats) {
+        self.contour_evaluations += other.contour_evaluations;
+        self.newton_evaluations += other.newton_evaluations;
+        self.newton_iterations += other.newton_iterations;
+        self.contours += other.contours;
+        self.contour_moves += other.contour_moves;
+        self.subdivisions += other.subdivisions;
+    }
+
+    /// All evaluations of f'/f.
+    pub fn evaluations(&self) -> usize {
+        self.contour_evaluations + self.newton_evaluations
+    }
+}
+
+/// The roots of one rectangle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RootSet {
+    /// The rectangle asked for.
+    pub region: Region,
+    /// Roots owned by the region ([`Region::owns`]), sorted by σ, largest
+    /// first; a root of multiplicity m appears m times.
+    pub roots: Vec<Complex64>,
+    /// Number of roots in the region by the argument principle: equals
+    /// `roots.len()` when certified.
+    pub count: usize,
+    /// Whether the count is certified and every counted root was found.
+    pub certified: bool,
+    /// Work done.
+    pub stats: SolveStats,
+}
+
+/// Outward moves tried, as fractions of the rectangle's smaller side, when a
+/// root lies near the requested rectangle's edge.
+const OUTWARD_MOVES: [f64; 5] = [0.013, 0.031, 0.057, 0.093, 0.151];
+/// Split positions tried along the longer side; never ½, where the thermal
+/// pair of a strip (Im s ≈ N, σ ≈ 0) would lie on the split line.
+const SPLIT_FRACTIONS: [f64; 5] = [0.5 + 0.137, 0.5 - 0.113, 0.5 + 0.071, 0.5 - 0.193, 0.5 + 0.233];
+
+/// Every root of f in `region`, certified by the argument principle.
+///
+/// `hints` are optional seeds tried before the moment-based ones (for
+/// instance roots predicted by continuation); they cost nothing when wrong.
+pub fn find_roots<F: LogDerivative + ?Sized>(
+    f: &F,
+    region: &Region,
+    hints: &[Complex64],
+    options: &RootOptions,
+) -> RootSet {
+    let mut stats = SolveStats::default();
+    let side = region.width().min(region.height());
+    let mut outcome = None;
+    let mut contour = *region;
+    for attempt in 0..=OUTWARD_MOVES.len() {
+        match contour::integrate(f, &contour, &options.contour, &mut stats.contour_evaluations) {
+            Ok(ints) => {
+                stats.contours += 1;
+                outcome = Some(ints);
+                break;
+            }
+            Err(failure) if attempt < OUTWARD_MOVES.len() => {
+                stats.contour_moves += 1;
+                let moved = failure.edge().map_or_else(
+                    || contour.grown(OUTWARD_MOVES[attempt] * side),
+                    |edge| contour.with_edge_moved(edge, OUTWARD_MOVES[attempt] * side),
+                );
+                contour = moved;
+            }
+            Err(_) => {}
+        }
+    }
+    let Some(ints) = outcome else {
+        return RootSet { region: *region, roots: Vec::new(), count: 0, certified: false, stats };
+    };
+    let mut solver = Solver { f, options, stats: &mut stats };
+    let (mut roots, certified) = match solver.solve_cell(&ints, hints, 0) {
+        Some(roots) => (roots, true),
+        None => (Vec::new(), false),
+    };
+    roots.retain(|&r| region.owns(r));
+    sort_roots(&mut roots);
+    let count = roots.len();
+    RootSet { region: *region, roots, count, certified, stats }
+}
+
+/// Sorts by σ, largest first, then by Im s.
+pub fn sort_roots(roots: &mut [Complex64]) {
+    roots.sort_by(|a, b| b.re.total_cmp(&a.re).then(a.im.total_cmp(&b.im)));
+}
+
+struct Solver<'a, F: ?Sized> {
+    f: &'a F,
+    options: &'a RootOptions,
+    stats: &'a mut SolveStats,
+}
+
+impl<F: LogDerivative + ?Sized> Solver<'_, F> {
+    /// All roots inside `ints.contour`, or None if they cannot be certified.
+    fn solve_cell(
+        &mut self,
+        ints: &ContourIntegrals,
+        hints: &[Complex64],
+        depth: u32,
+    ) -> Option<Vec<Complex64>> {
+        if ints.count == 0 {
+            return Some(Vec::new());
+        }
+        if ints.count <= MAX_MOMENT {
+            let inside: Vec<Complex64> =
+                hints.iter().copied().filter(|&h| ints.contour.contains(h)).collect();
+            if let Some(roots) = self.locate(ints, &inside) {
+                return Some(roots);
+            }
+        }
+        if depth >= self.options.max_depth {
+            return None;
+        }
+        self.subdivide(ints, hints, depth)
+    }
+
+    /// Seeds, polishing and the certificate for one contour.
+    fn locate(&mut self, ints: &ContourIntegrals, hints: &[Complex64]) -> Option<Vec<Complex64>> {
+        let mut found: Vec<Complex64> = Vec::with_capacity(ints.count);
+        // Newton may wander a little outside the contour before it settles.
+        let allowed = ints.contour.grown(0.25 * ints.scale);
+        self.polish(ints, hints, &allowed, &mut found);
+        if found.len() < ints.count {
+            let seeds = moment_seeds(ints)?;
+            self.polish(ints, &seeds, &allowed, &mut found);
+        }
+        (found.len() == ints.count && power_sums_match(ints, &found, self.options.power_sum_tolerance))
+            .then_some(found)
+    }
+
+    fn polish(
+        &mut self,
+        ints: &ContourIntegrals,
+        seeds: &[Complex64],
+        allowed: &Region,
+        found: &mut Vec<Complex64>,
+    ) {
+        for &seed in seeds {
+            if found.len() == ints.count {
+                return;
+            }
+            let result = newton::newton(self.f, seed, found, allowed, &self.options.newton);
+            self.stats.newton_evaluations += result.evaluations;
+            self.stats.newton_iterations += result.iterations;
+            if result.converged() && ints.contour.contains(result.root) {
+                found.push(result.root);
+            }
+        }
+    }
+
+    fn subdivide(
+        &mut self,
+        ints: &ContourIntegrals,
+        hints: &[Complex64],
+        depth: u32,
+    ) -> Option<Vec<Complex64>> {
+        for fraction in SPLIT_FRACTIONS {
+            let (a, b) = ints.contour.split(fraction);
+            let evaluations = &mut self.stats.contour_evaluations;
+            let options = &self.options.contour;
+            let (Ok(ia), Ok(ib)) = (
+                contour::integrate(self.f, &a, options, evaluations),
+                contour::integrate(self.f, &b, options, evaluations),
+            ) else {
+                self.stats.contour_moves += 1;
+                continue;
+            };
+            self.stats.contours += 2;
+            if ia.count + ib.count != ints.count {
+                // Inconsistent counts: the quadrature cannot be trusted here.
+                continue;
+            }
+            self.stats.subdivisions += 1;
+            let mut roots = self.solve_cell(&ia, hints, depth + 1)?;
+            roots.extend(self.solve_cell(&ib, hints, depth + 1)?);
+            return Some(roots);
+        }
+        None
+    }
+}
+
+/// Seeds from the moments: the zeros of Π(ζ − ζ_j), whose coefficients follow
+/// from the power sums by Newton's identities, mapped back to z.
+fn moment_seeds(ints: &ContourIntegrals) -> Option<Vec<Complex64>> {
+    let k = ints.count;
+    // e_0 = 1, j e_j = Σ_{i=1..j} (−1)^{i−1} e_{j−i} p_i.
+    let mut e = [Complex64::default(); MAX_MOMENT + 1];
+    e[0] = Complex64::new(1.0, 0.0);
+    for j in 1..=k {
+        let mut sum = Complex64::default();
+        for i in 1..=j {
+            let sign = if i % 2 == 1 { 1.0 } else { -1.0 };
+            sum += e[j - i] * ints.moments[i] * sign;
+        }
+        e[j] = sum / j as f64;
+    }
+    // Monic polynomial ζ^k − e1 ζ^{k−1} + e2 ζ^{k−2} − …; coefficients
+    // c[i] of ζ^i, c[k] = 1.
+    let mut coefficients = vec![Complex64::default(); k + 1];
+    for (j, ej) in e.iter().enumerate().take(k + 1) {
+        let sign = if j % 2 == 0 { 1.0 } else { -1.0 };
+        coefficients[k - j] = ej * sign;
+    }
+    let zetas = polynomial_roots(&coefficients)?;
+    Some(zetas.into_iter().map(|z| ints.denormalise(z)).collect())
+}
+
+/// Zeros of the monic polynomial Σ c_i ζ^i (c[k] = 1): closed form up to
+/// degree 2, otherwise the eigenvalues of the companion matrix (faer).
+fn polynomial_roots(c: &[Complex64]) -> Option<Vec<Complex64>> {
+    let k = c.len() - 1;
+    match k {
+        0 => Some(Vec::new()),
+        1 => Some(vec![-c[0]]),
+        2 => {
+            // ζ² + bζ + c0 with the cancellation-free form of the roots.
+            let (b, c0) = (c[1], c[0]);
+            let disc = (b * b - 4.0 * c0).sqrt();
+            let q = if (b.conj() * disc).re >= 0.0 { -0.5 * (b + disc) } else { -0.5 * (b - disc) };
+            if q == Complex64::default() {
+                return Some(vec![Complex64::default(); 2]);
+            }
+            Some(vec![q, c0 / q])
+        }
+        _ => {
+            let companion = faer::Mat::<Complex64>::from_fn(k, k, |i, j| {
+                if i == 0 {
+                    -c[k - 1 - j]
+                } else if i == j + 1 {
+                    Complex64::new(1.0, 0.0)
+                } else {
+                    Complex64::default()
+                }
+            });
+            companion.eigenvalues().ok()
+        }
+    }
+}
+
+fn power_sums_match(ints: &ContourIntegrals, roots: &[Complex64], tolerance: f64) -> bool {
+    let zetas: Vec<Complex64> = roots.iter().map(|&r| ints.normalise(r)).collect();
+    let mut powers = zetas.clone();
+    for k in 1..=ints.count.min(MAX_MOMENT) {
+        let sum: Complex64 = powers.iter().sum();
+        if (sum - ints.moments[k]).norm() > tolerance + ints.error {
+            return false;
+        }
+        for (p, z) in powers.iter_mut().zip(&zetas) {
+            *p *= z;
+        }
+    }
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Evaluation;
+
+    struct Poly(Vec<Complex64>);
+    impl LogDerivative for Poly {
+        fn evaluate(&self, s: Complex64) -> Evaluation {
+            Evaluation {
+                log_derivative: self.0.iter().map(|r| (s - r).inv()).sum(),
+                ln_det: self.0.iter().map(|r| (s - r).ln()).sum(),
+            }
+        }
+    }
+
+    fn c(re: f64, im: f64) -> Complex64 {
+        Complex64::new(re, im)
+    }
+
+    #[test]
+    fn finds_every_root_of_a_polynomial() {
+        let roots = vec![c(0.1, 0.2), c(-0.3, -0.1), c(0.35, 0.4), c(0.0, 0.0), c(2.0, 0.0)];
+        let region = Region::new(-0.5, 0.5, -0.5, 0.5).unwrap();
+        let set = find_roots(&Poly(roots.clone()), &region, &[], &RootOptions::default());
+        assert!(set.certified);
+        assert_eq!(set.count, 4);
+        for r in &roots[..4] {
+            assert!(set.roots.iter().any(|z| (z - r).norm() < 1e-12), "{r} in {:?}", set.roots);
+        }
+    }
+
+    #[test]
+    fn separates_a_pair_1e_7_apart() {
+        let roots = vec![c(0.001, 0.0), c(0.001 + 1e-7, 1e-8), c(0.3, 0.2)];
+        let region = Region::new(-0.5, 0.5, -0.5, 0.5).unwrap();
+        let set = find_roots(&Poly(roots.clone()), &region, &[], &RootOptions::default());
+        assert!(set.certified, "{set:?}");
+        assert_eq!(set.roots.len(), 3);
+        for r in &roots {
+            assert!(set.roots.iter().any(|z| (z - r).norm() < 1e-11), "{r} in {:?}", set.roots);
+        }
+    }
+
+    #[test]
+    fn many_roots_force_a_subdivision() {
+        let roots: Vec<Complex64> =
+            (0..11).map(|k| c(-0.45 + 0.09 * k as f64, 0.03 * k as f64 - 0.2)).collect();
+        let region = Region::new(-0.5, 0.5, -0.5, 0.5).unwrap();
+        let set = find_roots(&Poly(roots.clone()), &region, &[], &RootOptions::default());
+        assert!(set.certified, "{set:?}");
+        assert_eq!(set.count, 11);
+        assert!(set.stats.subdivisions >= 1);
+    }
+
+    #[test]
+    fn a_root_on_the_edge_moves_the_contour_and_is_kept_or_dropped_by_ownership() {
+        // Root exactly on the top edge: the region owns Im < im_max only.
+        let roots = vec![c(0.0, 0.5), c(0.2, -0.5), c(0.1, 0.1)];
+        let region = Region::new(-0.5, 0.5, -0.5, 0.5).unwrap();
+        let mut n = 0;
+        assert!(
+            contour::integrate(&Poly(roots.clone()), &region, &ContourOptions::default(), &mut n).is_err()
+        );
+        let set = find_roots(&Poly(roots.clone()), &region, &[], &RootOptions::default());
+        assert!(set.certified, "{set:?}");
+        assert!(set.stats.contour_moves >= 1);
+        assert_eq!(set.count, 2, "{:?}", set.roots);
+        assert!(set.roots.iter().all(|z| z.im < 0.5));
+    }
+
+    #[test]
+    fn quadratic_and_companion_roots_agree() {
+        for k in 1..=6 {
+            let roots: Vec<Complex64> = (0..k).map(|j| c(0.1 * j as f64, -0.05 * j as f64 + 0.01)).collect();
+            // Expand Π(ζ − r).
+            let mut coeffs = vec![c(1.0, 0.0)];
+            for r in &roots {
+                let mut next = vec![Complex64::default(); coeffs.len() + 1];
+                for (i, a) in coeffs.iter().enumerate() {
+                    next[i + 1] += a;
+                    next[i] -= a * r;
+                }
+                coeffs = next;
+            }
+            let got = polynomial_roots(&coeffs).unwrap();
+            for r in &roots {
+                assert!(got.iter().any(|z| (z - r).norm() < 1e-8), "degree {k}: {r} in {got:?}");
+            }
+        }
+    }
+}

@@ -1,0 +1,41 @@
+use std::path::PathBuf;
+
+use judder_model::ParamError;
+use thiserror::Error;
+
+/// An input or output file that cannot be used.
+#[derive(Debug, Error)]
+pub enum IoError {
+    /// The file cannot be read.
+    #[error("cannot read {path}: {source}")]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// The file cannot be written.
+    #[error("cannot write {path}: {source}")]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// The file is not valid JSON of the expected shape.
+    #[error("{origin}: {message}")]
+    Parse {
+        /// The file (or "built-in default").
+        origin: String,
+        /// serde_json's message, with line and column.
+        message: String,
+    },
+    /// A parameter in the file breaks a rule.
+    #[error("{origin}: {source}")]
+    Param {
+        /// The file.
+        origin: String,
+        /// The broken rule.
+        source: ParamError,
+    },
+}
