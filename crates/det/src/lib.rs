@@ -26,7 +26,7 @@ pub use error::DetError;
 pub use matrix::{CharacteristicMatrix, DIM, Evaluation};
 pub use newton::{LogDerivative, NewtonOptions, NewtonResult, Termination};
 pub use region::{Edge, Region};
-pub use roots::{RootOptions, RootSet, SolveStats, find_roots, sort_roots};
+pub use roots::{RootOptions, RootSet, SolveStats, find_roots, find_roots_sharing, sort_roots};
 
 use num_complex::Complex64;
 
@@ -92,29 +92,57 @@ pub fn solve_strip(
     hints: &[Complex64],
     options: &RootOptions,
 ) -> Result<StripSolution, DetError> {
-    let region = Region::strip(hot_spots, sigma_range.0, sigma_range.1)?;
-    let set = find_roots(matrix, &region, hints, options);
-    let modes: Vec<ComplexMode> = set.roots.iter().map(|&s| ComplexMode::at(matrix, s)).collect();
-    let branches = classify(matrix, &set.roots, &modes);
-    let roots = set
-        .roots
-        .iter()
-        .zip(modes)
-        .zip(branches)
-        .map(|((&s, mode), branch)| StripRoot {
-            s,
-            growth_per_s: matrix.growth_per_s(s),
-            frequency_hz: matrix.frequency_hz(s),
-            branch,
-            mode,
+    StripSolver::new(matrix, sigma_range, options).solve(hot_spots, hints)
+}
+
+/// Solves the strips of one operating point one after another, reusing the
+/// quadrature of the edge Im s = N + ½ shared by strips N and N + 1: solving
+/// N = 1, 2, 3, … in order saves a quarter of the contour evaluations and
+/// gives the same roots as [`solve_strip`] (to round-off, 1e-13).
+pub struct StripSolver<'a> {
+    matrix: &'a CharacteristicMatrix,
+    sigma_range: (f64, f64),
+    options: &'a RootOptions,
+    /// Quadrature of the top edge of the last strip solved.
+    last_top: Option<contour::EdgeQuadrature>,
+}
+
+impl<'a> StripSolver<'a> {
+    /// A solver for one operating point and σ range.
+    pub fn new(matrix: &'a CharacteristicMatrix, sigma_range: (f64, f64), options: &'a RootOptions) -> Self {
+        Self { matrix, sigma_range, options, last_top: None }
+    }
+
+    /// All roots of strip `hot_spots`; see [`solve_strip`].
+    pub fn solve(&mut self, hot_spots: u32, hints: &[Complex64]) -> Result<StripSolution, DetError> {
+        let region = Region::strip(hot_spots, self.sigma_range.0, self.sigma_range.1)?;
+        let shared: Vec<contour::EdgeQuadrature> = self.last_top.take().into_iter().collect();
+        let (set, mut edges) = find_roots_sharing(self.matrix, &region, hints, self.options, &shared);
+        // Edge::ALL order: bottom, right, top, left.
+        self.last_top = (edges.len() == 4).then(|| edges.swap_remove(2));
+        let matrix = self.matrix;
+        let modes: Vec<ComplexMode> = set.roots.iter().map(|&s| ComplexMode::at(matrix, s)).collect();
+        let branches = classify(matrix, &set.roots, &modes);
+        let roots = set
+            .roots
+            .iter()
+            .zip(modes)
+            .zip(branches)
+            .map(|((&s, mode), branch)| StripRoot {
+                s,
+                growth_per_s: matrix.growth_per_s(s),
+                frequency_hz: matrix.frequency_hz(s),
+                branch,
+                mode,
+            })
+            .collect();
+        Ok(StripSolution {
+            hot_spots,
+            region,
+            count: set.count,
+            certified: set.certified,
+            roots,
+            stats: set.stats,
         })
-        .collect();
-    Ok(StripSolution {
-        hot_spots,
-        region,
-        count: set.count,
-        certified: set.certified,
-        roots,
-        stats: set.stats,
-    })
+    }
 }

@@ -15,7 +15,7 @@
 
 use num_complex::Complex64;
 
-use crate::contour::{self, ContourIntegrals, ContourOptions, MAX_MOMENT};
+use crate::contour::{self, ContourIntegrals, ContourOptions, EdgeQuadrature, MAX_MOMENT};
 use crate::newton::{self, LogDerivative, NewtonOptions};
 use crate::region::Region;
 
@@ -113,30 +113,47 @@ pub fn find_roots<F: LogDerivative + ?Sized>(
     hints: &[Complex64],
     options: &RootOptions,
 ) -> RootSet {
+    find_roots_sharing(f, region, hints, options, &[]).0
+}
+
+/// As [`find_roots`], reusing edge quadratures of a neighbouring rectangle
+/// (see [`contour::integrate_sharing`]); also returns the quadratures of the
+/// region's own four edges, or none when its contour had to be moved.
+pub fn find_roots_sharing<F: LogDerivative + ?Sized>(
+    f: &F,
+    region: &Region,
+    hints: &[Complex64],
+    options: &RootOptions,
+    shared: &[EdgeQuadrature],
+) -> (RootSet, Vec<EdgeQuadrature>) {
     let mut stats = SolveStats::default();
     let side = region.width().min(region.height());
     let mut outcome = None;
+    let mut edges = Vec::new();
     let mut contour = *region;
     for attempt in 0..=OUTWARD_MOVES.len() {
-        match contour::integrate(f, &contour, &options.contour, &mut stats.contour_evaluations) {
-            Ok(ints) => {
+        let shared = if attempt == 0 { shared } else { &[] };
+        match contour::integrate_sharing(f, &contour, &options.contour, &mut stats.contour_evaluations, shared) {
+            Ok((ints, own)) => {
                 stats.contours += 1;
+                if attempt == 0 {
+                    edges = own;
+                }
                 outcome = Some(ints);
                 break;
             }
             Err(failure) if attempt < OUTWARD_MOVES.len() => {
                 stats.contour_moves += 1;
-                let moved = failure.edge().map_or_else(
+                contour = failure.edge().map_or_else(
                     || contour.grown(OUTWARD_MOVES[attempt] * side),
                     |edge| contour.with_edge_moved(edge, OUTWARD_MOVES[attempt] * side),
                 );
-                contour = moved;
             }
             Err(_) => {}
         }
     }
     let Some(ints) = outcome else {
-        return RootSet { region: *region, roots: Vec::new(), count: 0, certified: false, stats };
+        return (RootSet { region: *region, roots: Vec::new(), count: 0, certified: false, stats }, edges);
     };
     let mut solver = Solver { f, options, stats: &mut stats };
     let (mut roots, certified) = match solver.solve_cell(&ints, hints, 0) {
@@ -146,7 +163,7 @@ pub fn find_roots<F: LogDerivative + ?Sized>(
     roots.retain(|&r| region.owns(r));
     sort_roots(&mut roots);
     let count = roots.len();
-    RootSet { region: *region, roots, count, certified, stats }
+    (RootSet { region: *region, roots, count, certified, stats }, edges)
 }
 
 /// Sorts by σ, largest first, then by Im s.

@@ -1,0 +1,130 @@
+//! `judder sweep`: the stability map of a sweep file.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use judder_sweep::{DEFAULT_MAX_CELLS, RunOptions, SweepDefinition, load_sweep, paper_sweep, run_sweep};
+
+use super::bands::print_bands;
+use crate::failure::{Failure, InputContext};
+
+/// Stability map over rotation speed × hot-spot number (the paper's Fig. 6).
+///
+/// Solves every cell of the grid (each strip N − ½ ≤ Im s < N + ½ at each
+/// speed) with a certified argument-principle count, continuing the thermal
+/// roots along speed, then finds the unstable speed bands, their critical
+/// speeds and the growth peaks of every (N, branch). Writes into the output
+/// directory:
+///   roots.csv     speed_hz,hot_spots,branch,sigma,im,growth_per_s,frequency_hz,certified
+///   bands.json    unstable intervals (critical speeds), peaks per (N, branch)
+///   summary.json  parameters, sweep, counts, wall time, threads
+///   rates.csv     α, β per speed (thermal-rates mode only)
+/// Every file is written atomically; an interrupted sweep continues with
+/// --resume. The files are byte-identical for any --threads (summary.json
+/// differs only in its "run" object: wall time, threads, resumed units).
+#[derive(Debug, clap::Args)]
+#[command(verbatim_doc_comment)]
+pub struct Args {
+    /// Sweep definition (JSON; see README "Sweep files"). Default: the
+    /// built-in paper sweep sweeps/paper-fig6.json (10–100 Hz in 0.01 Hz
+    /// steps, N = 1..30, paper parameters, α = β = 1).
+    #[arg(value_name = "FILE")]
+    file: Option<PathBuf>,
+    /// Output directory. Default: results/<name of the sweep>.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Worker threads. Default: one per core.
+    #[arg(long, value_name = "N", default_value_t = 0, hide_default_value = true)]
+    threads: usize,
+    /// Continue an interrupted sweep from its checkpoints in DIR/.partial.
+    #[arg(long)]
+    resume: bool,
+    /// Refuse grids of more cells than this (speeds × hot-spot numbers).
+    #[arg(long, value_name = "CELLS", default_value_t = DEFAULT_MAX_CELLS)]
+    max_cells: u64,
+    /// Run a grid above --max-cells anyway (the memory check still applies).
+    #[arg(long)]
+    force: bool,
+    /// No progress bar and no table at the end.
+    #[arg(long)]
+    quiet: bool,
+    /// Print the summary as JSON on stdout when done.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run(args: &Args) -> Result<(), Failure> {
+    let def: SweepDefinition = match &args.file {
+        Some(path) => load_sweep(path).input()?,
+        None => paper_sweep(),
+    };
+    let out_dir = args.out.clone().unwrap_or_else(|| PathBuf::from("results").join(&def.name));
+    let options = RunOptions {
+        out_dir: out_dir.clone(),
+        resume: args.resume,
+        threads: args.threads,
+        max_cells: args.max_cells,
+        force: args.force,
+    };
+    judder_sweep::check_size(&def, &options).input()?;
+    std::fs::create_dir_all(&out_dir)
+        .map_err(|e| anyhow::anyhow!("cannot create output directory {}: {e}", out_dir.display()))
+        .input()?;
+
+    let bar = ProgressBar::new(def.cells());
+    if args.quiet || !std::io::stderr().is_terminal() {
+        bar.set_draw_target(ProgressDrawTarget::hidden());
+    } else {
+        bar.set_style(
+            ProgressStyle::with_template(
+                "{spinner} {msg} [{bar:40}] {human_pos}/{human_len} cells  {per_sec}  ETA {eta}",
+            )
+            .expect("valid template")
+            .progress_chars("=> "),
+        );
+        bar.set_message(def.name.clone());
+    }
+    let report = run_sweep(&def, &options, &|cells| bar.set_position(cells)).map_err(|e| match e {
+        judder_sweep::SweepError::Io(_) => Failure::Runtime(e.into()),
+        other => Failure::Input(other.into()),
+    })?;
+    bar.finish_and_clear();
+
+    if args.json {
+        return super::print_json(&report.summary);
+    }
+    if args.quiet {
+        return Ok(());
+    }
+    let s = &report.summary;
+    let c = &s.counts;
+    println!(
+        "{}: {} speeds × {} hot-spot numbers = {} cells in {:.2} s on {} thread{} ({:.1} µs per cell)",
+        def.name,
+        s.sweep.speeds,
+        s.sweep.hot_spot_numbers,
+        c.cells,
+        s.run.wall_time_s,
+        s.run.threads,
+        if s.run.threads == 1 { "" } else { "s" },
+        1e6 * s.run.wall_time_s * s.run.threads as f64 / c.cells.max(1) as f64,
+    );
+    println!(
+        "certified: {} of {} cells; {} thermal roots written; {} missing from the σ region; {} branch discontinuities",
+        c.cells - c.work.uncertified_cells,
+        c.cells,
+        c.roots,
+        c.work.missing_thermal_roots,
+        c.bands.branch_discontinuities
+    );
+    if c.work.unstable_mechanical_cells > 0 {
+        println!(
+            "warning: {} cells have an unstable mechanical root (not in roots.csv)",
+            c.work.unstable_mechanical_cells
+        );
+    }
+    println!("wrote {}/{{roots.csv,bands.json,summary.json}}\n", out_dir.display());
+    print_bands(&report.bands, Some(10));
+    Ok(())
+}

@@ -1,0 +1,466 @@
+//! Sweep definition files and their resolution into a grid.
+//!
+//! ```json
+//! {"name": "paper-fig6",
+//!  "params": {"mechanical": {...}, "thermal": {...}},   // or "params_file": "p.json"
+//!  "speed_hz": {"from": 10, "to": 100, "step": 0.01},   // or {"values": [...]}
+//!  "hot_spots": {"from": 1, "to": 30},
+//!  "rates": {"mode": "fixed", "alpha": 1.0, "beta": 1.0},  // or {"mode": "thermal", "braking_time_s": 10}
+//!  "region": {"sigma_min": -0.5, "sigma_max": 0.5}}
+//! ```
+//! Only `speed_hz` and `hot_spots` are required; unknown keys are errors.
+
+use std::path::{Path, PathBuf};
+
+use judder_det::{DEFAULT_SIGMA_RANGE, MAX_HOT_SPOTS, Region};
+use judder_model::{Params, ThermalRates};
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+use crate::SweepError;
+
+/// The paper's Fig. 6 sweep (sweeps/paper-fig6.json), embedded in the binary.
+pub const PAPER_SWEEP: &str = include_str!("../../../sweeps/paper-fig6.json");
+
+/// A sweep file as written.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepFile {
+    /// Name of the sweep; results go to `results/<name>/` by default.
+    #[serde(default = "default_name")]
+    pub name: String,
+    /// Parameter overrides, as in a parameter file.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub params: Option<serde_json::Value>,
+    /// A parameter file, relative to the sweep file.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub params_file: Option<PathBuf>,
+    /// Rotation speeds, Hz.
+    pub speed_hz: SpeedAxis,
+    /// Hot-spot numbers.
+    pub hot_spots: HotSpotAxis,
+    /// Thermal rates α, β.
+    #[serde(default)]
+    pub rates: RatesSpec,
+    /// Search range of σ for every strip.
+    #[serde(default)]
+    pub region: SigmaRange,
+}
+
+fn default_name() -> String {
+    "sweep".to_owned()
+}
+
+/// Rotation speeds: a range with a step, or a list.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged, deny_unknown_fields)]
+pub enum SpeedAxis {
+    /// from, from + step, …, to (inclusive), Hz.
+    Range {
+        /// First speed, Hz.
+        from: f64,
+        /// Last speed, Hz (included when on the step grid).
+        to: f64,
+        /// Step, Hz, > 0.
+        step: f64,
+    },
+    /// Explicit speeds, Hz, strictly increasing.
+    Values {
+        /// The speeds.
+        values: Vec<f64>,
+    },
+}
+
+/// Hot-spot numbers from..=to.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HotSpotAxis {
+    /// Smallest hot-spot number, ≥ 1.
+    pub from: i64,
+    /// Largest hot-spot number.
+    pub to: i64,
+}
+
+/// Where α and β come from.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "mode", rename_all = "lowercase", deny_unknown_fields)]
+pub enum RatesSpec {
+    /// The same α, β at every speed (the paper's Fig. 6 uses 1, 1).
+    Fixed {
+        /// Expansion rate α.
+        #[serde(default = "one")]
+        alpha: f64,
+        /// Shrinkage rate β.
+        #[serde(default = "one")]
+        beta: f64,
+    },
+    /// α, β of the Section 2 thermal model at each speed: those of the last
+    /// complete revolution before the braking time.
+    Thermal {
+        /// Braking time, s.
+        #[serde(default = "ten")]
+        braking_time_s: f64,
+        /// Time-step refinement factor K of the thermal model.
+        #[serde(default = "four")]
+        refine: u32,
+    },
+}
+
+fn one() -> f64 {
+    1.0
+}
+fn ten() -> f64 {
+    10.0
+}
+fn four() -> u32 {
+    4
+}
+
+impl Default for RatesSpec {
+    fn default() -> Self {
+        Self::Fixed { alpha: 1.0, beta: 1.0 }
+    }
+}
+
+/// σ range searched in every strip.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SigmaRange {
+    /// Smallest σ.
+    #[serde(default = "sigma_min")]
+    pub sigma_min: f64,
+    /// Largest σ.
+    #[serde(default = "sigma_max")]
+    pub sigma_max: f64,
+}
+
+fn sigma_min() -> f64 {
+    DEFAULT_SIGMA_RANGE.0
+}
+fn sigma_max() -> f64 {
+    DEFAULT_SIGMA_RANGE.1
+}
+
+impl Default for SigmaRange {
+    fn default() -> Self {
+        Self { sigma_min: sigma_min(), sigma_max: sigma_max() }
+    }
+}
+
+/// A sweep ready to run: validated, parameters resolved, grid expanded.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepDefinition {
+    /// Name (output directory name).
+    pub name: String,
+    /// The file as given (for the summary and the report).
+    pub file: SweepFile,
+    /// SHA-256 of the sweep file's bytes, hex.
+    pub file_sha256: String,
+    /// Resolved parameters.
+    pub params: Params,
+    /// Rotation speeds, Hz, strictly increasing.
+    pub speeds: SpeedGrid,
+    /// Hot-spot numbers, increasing.
+    pub hot_spots: Vec<u32>,
+    /// Thermal-rate mode.
+    pub rates: RatesSpec,
+    /// σ range of every strip.
+    pub sigma_range: (f64, f64),
+}
+
+impl SweepDefinition {
+    /// Number of grid cells (speeds × hot-spot numbers).
+    pub fn cells(&self) -> u64 {
+        self.speeds.len() as u64 * self.hot_spots.len() as u64
+    }
+
+    /// A fingerprint of everything that determines the results (program
+    /// version, parameters, grid, rates, region): resumed checkpoints must
+    /// carry the same one.
+    pub fn fingerprint(&self) -> String {
+        let canonical = serde_json::json!({
+            "version": env!("CARGO_PKG_VERSION"),
+            "params": judder_io::ParamsDocument::full(&self.params),
+            "speeds_hz": self.speeds,
+            "hot_spots": self.hot_spots,
+            "rates": self.rates,
+            "sigma_range": [self.sigma_range.0, self.sigma_range.1],
+        });
+        hex(&Sha256::digest(canonical.to_string().as_bytes()))
+    }
+}
+
+fn hex(bytes: &[u8]) -> String {
+    bytes.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// The rotation speeds of a sweep, Hz, strictly increasing. A range is kept
+/// as its formula, so that even an absurd grid costs no memory before the
+/// size checks refuse it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum SpeedGrid {
+    /// from + k·step for k = 0..count, each rounded to 1e-9 Hz.
+    Range {
+        /// First speed, Hz.
+        from: f64,
+        /// Step, Hz.
+        step: f64,
+        /// Number of speeds.
+        count: usize,
+    },
+    /// An explicit list.
+    Values(Vec<f64>),
+}
+
+impl SpeedGrid {
+    /// Number of speeds.
+    pub fn len(&self) -> usize {
+        match self {
+            Self::Range { count, .. } => *count,
+            Self::Values(v) => v.len(),
+        }
+    }
+
+    /// Whether there are no speeds (never true for a resolved sweep).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Speed k, Hz.
+    pub fn at(&self, k: usize) -> f64 {
+        match self {
+            Self::Range { from, step, .. } => snap(from + k as f64 * step),
+            Self::Values(v) => v[k],
+        }
+    }
+
+    /// Every speed in order.
+    pub fn iter(&self) -> impl Iterator<Item = f64> + '_ {
+        (0..self.len()).map(|k| self.at(k))
+    }
+
+    /// Number of speeds ≤ `speed`.
+    pub fn count_at_or_below(&self, speed: f64) -> usize {
+        let (mut lo, mut hi) = (0, self.len());
+        while lo < hi {
+            let mid = (lo + hi) / 2;
+            if self.at(mid) <= speed {
+                lo = mid + 1;
+            } else {
+                hi = mid;
+            }
+        }
+        lo
+    }
+}
+
+/// Reads and resolves a sweep file.
+pub fn load_sweep(path: &Path) -> Result<SweepDefinition, SweepError> {
+    let bytes = std::fs::read(path).map_err(|source| SweepError::Read { path: path.to_owned(), source })?;
+    let text = String::from_utf8_lossy(&bytes);
+    let base = path.parent().unwrap_or(Path::new("."));
+    parse_sweep(&text, &path.display().to_string(), base)
+}
+
+/// The embedded paper sweep (`judder sweep` with no file).
+pub fn paper_sweep() -> SweepDefinition {
+    parse_sweep(PAPER_SWEEP, "built-in paper-fig6.json", Path::new("."))
+        .expect("the embedded paper sweep is valid")
+}
+
+/// Parses and resolves sweep-file text; `origin` names it in errors and
+/// `base` is the directory `params_file` is relative to.
+pub fn parse_sweep(text: &str, origin: &str, base: &Path) -> Result<SweepDefinition, SweepError> {
+    let invalid = |message: String| SweepError::Invalid { origin: origin.to_owned(), message };
+    let file: SweepFile = serde_json::from_str(text).map_err(|e| invalid(e.to_string()))?;
+    let params = match (&file.params, &file.params_file) {
+        (Some(_), Some(_)) => return Err(invalid("give either `params` or `params_file`, not both".into())),
+        (Some(value), None) => judder_io::params_from_value(value, &format!("{origin}: params"))?,
+        (None, Some(rel)) => judder_io::load_params(&base.join(rel))?,
+        (None, None) => Params::paper(),
+    };
+    if file.name.is_empty()
+        || file.name.contains(['/', '\\'])
+        || file.name == "."
+        || file.name == ".."
+        || file.name.chars().any(char::is_control)
+    {
+        return Err(invalid(format!("`name` must be a plain directory name, got {:?}", file.name)));
+    }
+    let speeds = expand_speeds(&file.speed_hz).map_err(invalid)?;
+    let h = file.hot_spots;
+    if h.from < 1 {
+        return Err(invalid(format!("hot_spots.from must be at least 1, got {}", h.from)));
+    }
+    if h.to < h.from {
+        return Err(invalid(format!("hot_spots range is reversed or empty: from {} to {}", h.from, h.to)));
+    }
+    if h.to > MAX_HOT_SPOTS {
+        return Err(invalid(format!("hot_spots.to = {} is beyond {MAX_HOT_SPOTS}", h.to)));
+    }
+    let hot_spots: Vec<u32> = (h.from as u32..=h.to as u32).collect();
+    match file.rates {
+        RatesSpec::Fixed { alpha, beta } => {
+            ThermalRates { alpha, beta }.validate().map_err(|e| invalid(format!("rates: {e}")))?;
+        }
+        RatesSpec::Thermal { braking_time_s, refine } => {
+            if !(braking_time_s.is_finite() && braking_time_s > 0.0) {
+                return Err(invalid(format!("rates.braking_time_s must be positive, got {braking_time_s}")));
+            }
+            if refine == 0 {
+                return Err(invalid("rates.refine must be at least 1".into()));
+            }
+        }
+    }
+    let r = file.region;
+    Region::new(r.sigma_min, r.sigma_max, 0.0, 1.0).map_err(|e| invalid(format!("region: {e}")))?;
+    Ok(SweepDefinition {
+        name: file.name.clone(),
+        file_sha256: hex(&Sha256::digest(text.as_bytes())),
+        params,
+        speeds,
+        hot_spots,
+        rates: file.rates,
+        sigma_range: (r.sigma_min, r.sigma_max),
+        file,
+    })
+}
+
+/// Rounds a grid speed to 1e-9 Hz so that `from + i·step` prints as the user
+/// wrote it (41.39, not 41.390000000000001) and equals `--speed-hz 41.39`.
+fn snap(speed: f64) -> f64 {
+    (speed * 1e9).round() / 1e9
+}
+
+fn expand_speeds(axis: &SpeedAxis) -> Result<SpeedGrid, String> {
+    let grid = match *axis {
+        SpeedAxis::Range { from, to, step } => {
+            for (key, v) in [("from", from), ("to", to), ("step", step)] {
+                if !v.is_finite() {
+                    return Err(format!("speed_hz.{key} must be a finite number, got {v}"));
+                }
+            }
+            if step <= 0.0 {
+                return Err(format!("speed_hz.step must be positive, got {step}"));
+            }
+            if to < from {
+                return Err(format!("speed_hz range is reversed: from {from} to {to}"));
+            }
+            let intervals = ((to - from) / step * (1.0 + 1e-12)).floor();
+            if intervals >= usize::MAX as f64 / 2.0 {
+                return Err(format!("speed_hz range has about {intervals:e} speeds"));
+            }
+            SpeedGrid::Range { from, step, count: intervals as usize + 1 }
+        }
+        SpeedAxis::Values { ref values } => {
+            if values.is_empty() {
+                return Err("speed_hz.values is empty".into());
+            }
+            if let Some(v) = values.iter().find(|v| !v.is_finite()) {
+                return Err(format!("speed_hz.values must be finite numbers, got {v}"));
+            }
+            if values.windows(2).any(|w| w[1] <= w[0]) {
+                return Err("speed_hz.values must be strictly increasing".into());
+            }
+            SpeedGrid::Values(values.clone())
+        }
+    };
+    if grid.at(0) <= 0.0 {
+        return Err(format!("rotation speeds must be positive, got {} Hz", grid.at(0)));
+    }
+    Ok(grid)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<SweepDefinition, SweepError> {
+        parse_sweep(text, "test.json", Path::new("."))
+    }
+
+    #[test]
+    fn paper_sweep_grid() {
+        let def = paper_sweep();
+        assert_eq!(def.name, "paper-fig6");
+        assert_eq!(def.speeds.len(), 9001);
+        assert_eq!(def.speeds.at(0), 10.0);
+        assert_eq!(def.speeds.at(3139), 41.39);
+        assert_eq!(def.speeds.at(9000), 100.0);
+        assert_eq!(def.speeds.count_at_or_below(41.39), 3140);
+        assert_eq!(def.hot_spots, (1..=30).collect::<Vec<_>>());
+        assert_eq!(def.cells(), 270_030);
+        assert_eq!(def.params, Params::paper());
+        assert_eq!(def.sigma_range, DEFAULT_SIGMA_RANGE);
+    }
+
+    #[test]
+    fn minimal_file_and_value_list() {
+        let def = parse(r#"{"speed_hz": {"values": [20, 41.39]}, "hot_spots": {"from": 9, "to": 11}}"#).unwrap();
+        assert_eq!(def.speeds.iter().collect::<Vec<_>>(), vec![20.0, 41.39]);
+        assert_eq!(def.hot_spots, vec![9, 10, 11]);
+        assert_eq!(def.rates, RatesSpec::Fixed { alpha: 1.0, beta: 1.0 });
+    }
+
+    #[test]
+    fn inline_params_and_rates() {
+        let def = parse(
+            r#"{"name": "asym", "params": {"mechanical": {"ci": 80}}, "speed_hz": {"from": 30, "to": 31, "step": 0.5},
+                "hot_spots": {"from": 1, "to": 2}, "rates": {"mode": "thermal"}, "region": {"sigma_max": 0.2}}"#,
+        )
+        .unwrap();
+        assert_eq!(def.params.mechanical.ci, 80.0);
+        assert_eq!(def.speeds.iter().collect::<Vec<_>>(), vec![30.0, 30.5, 31.0]);
+        assert_eq!(def.rates, RatesSpec::Thermal { braking_time_s: 10.0, refine: 4 });
+        assert_eq!(def.sigma_range, (-0.5, 0.2));
+    }
+
+    #[test]
+    fn bad_files_are_named_errors() {
+        for (text, needle) in [
+            ("{", "test.json"),
+            (r#"{"hot_spots": {"from": 1, "to": 3}}"#, "speed_hz"),
+            (r#"{"speed_hz": {"from": 10, "to": 20, "step": 1}}"#, "hot_spots"),
+            (r#"{"speed_hz": {"from": 10, "to": 20, "step": 0}, "hot_spots": {"from": 1, "to": 3}}"#, "step"),
+            (r#"{"speed_hz": {"from": 10, "to": 20, "step": -1}, "hot_spots": {"from": 1, "to": 3}}"#, "step"),
+            (r#"{"speed_hz": {"from": 20, "to": 10, "step": 1}, "hot_spots": {"from": 1, "to": 3}}"#, "reversed"),
+            (r#"{"speed_hz": {"from": 0, "to": 10, "step": 1}, "hot_spots": {"from": 1, "to": 3}}"#, "positive"),
+            (r#"{"speed_hz": {"values": []}, "hot_spots": {"from": 1, "to": 3}}"#, "empty"),
+            (r#"{"speed_hz": {"values": [3, 2]}, "hot_spots": {"from": 1, "to": 3}}"#, "increasing"),
+            (r#"{"speed_hz": {"values": [3]}, "hot_spots": {"from": 0, "to": 3}}"#, "at least 1"),
+            (r#"{"speed_hz": {"values": [3]}, "hot_spots": {"from": 5, "to": 3}}"#, "reversed"),
+            (r#"{"speed_hz": {"values": [3]}, "hot_spots": {"from": 1, "to": 3}, "speed": 1}"#, "unknown field"),
+            (r#"{"speed_hz": {"values": [3]}, "hot_spots": {"from": 1, "to": 3}, "rates": {"mode": "magic"}}"#, "magic"),
+            (r#"{"speed_hz": {"values": [3]}, "hot_spots": {"from": 1, "to": 3}, "rates": {"mode": "fixed", "beta": -1}}"#, "beta"),
+            (r#"{"speed_hz": {"values": [3]}, "hot_spots": {"from": 1, "to": 3}, "region": {"sigma_min": 1}}"#, "region"),
+            (r#"{"speed_hz": {"values": [3]}, "hot_spots": {"from": 1, "to": 3}, "params": {"mechanical": {"m1": -1}}}"#, "m1"),
+            (r#"{"speed_hz": {"values": [3]}, "hot_spots": {"from": 1, "to": 3}, "params_file": "/no/such.json"}"#, "cannot read"),
+            (r#"{"name": "../x", "speed_hz": {"values": [3]}, "hot_spots": {"from": 1, "to": 3}}"#, "name"),
+        ] {
+            let err = parse(text).expect_err(text).to_string();
+            assert!(err.contains(needle), "{text}: {err}");
+        }
+    }
+
+    #[test]
+    fn params_file_is_relative_to_the_sweep_file() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("p.json"), r#"{"mechanical": {"ko": 5e6}}"#).unwrap();
+        let sweep = dir.path().join("s.json");
+        std::fs::write(
+            &sweep,
+            r#"{"params_file": "p.json", "speed_hz": {"values": [40]}, "hot_spots": {"from": 1, "to": 1}}"#,
+        )
+        .unwrap();
+        assert_eq!(load_sweep(&sweep).unwrap().params.mechanical.ko, 5e6);
+    }
+
+    #[test]
+    fn fingerprint_changes_with_the_grid() {
+        let a = parse(r#"{"speed_hz": {"values": [40]}, "hot_spots": {"from": 1, "to": 2}}"#).unwrap();
+        let b = parse(r#"{"speed_hz": {"values": [40]}, "hot_spots": {"from": 1, "to": 3}}"#).unwrap();
+        assert_ne!(a.fingerprint(), b.fingerprint());
+        assert_eq!(a.fingerprint(), a.clone().fingerprint());
+    }
+}

@@ -1,0 +1,188 @@
+//! Sweep acceptance tests (issue 3): agreement with single-point solves,
+//! determinism across thread counts and resumption, band edges and peaks,
+//! asymmetric pads and α, β ≠ 1.
+
+use std::path::Path;
+
+use judder_det::{Branch, CharacteristicMatrix, RootOptions, solve_strip};
+use judder_model::ThermalRates;
+use judder_sweep::compute::{compute_unit, unit_count};
+use judder_sweep::output::{read_bands, save_checkpoint};
+use judder_sweep::{RunOptions, SweepDefinition, parse_sweep, resolve_rates, run_sweep};
+
+fn sweep(text: &str) -> SweepDefinition {
+    parse_sweep(text, "test", Path::new(".")).unwrap()
+}
+
+fn options(dir: &Path, threads: usize) -> RunOptions {
+    RunOptions { out_dir: dir.to_owned(), resume: false, threads, max_cells: 1_000_000, force: false }
+}
+
+fn read(dir: &Path, name: &str) -> String {
+    std::fs::read_to_string(dir.join(name)).unwrap()
+}
+
+/// Summary without its volatile "run" object.
+fn stable_summary(dir: &Path) -> serde_json::Value {
+    let mut v: serde_json::Value = serde_json::from_str(&read(dir, "summary.json")).unwrap();
+    v.as_object_mut().unwrap().remove("run");
+    v
+}
+
+const RESONANCE: &str = r#"{"name": "resonance", "speed_hz": {"from": 38.0, "to": 45.0, "step": 0.05},
+    "hot_spots": {"from": 9, "to": 11}}"#;
+
+#[test]
+fn rows_agree_with_single_point_solves_and_threads_do_not_change_bytes() {
+    let def = sweep(RESONANCE);
+    let one = tempfile::tempdir().unwrap();
+    let two = tempfile::tempdir().unwrap();
+    let report = run_sweep(&def, &options(one.path(), 1), &|_| {}).unwrap();
+    run_sweep(&def, &options(two.path(), 2), &|_| {}).unwrap();
+    for name in ["roots.csv", "bands.json"] {
+        assert_eq!(read(one.path(), name), read(two.path(), name), "{name}");
+    }
+    assert_eq!(stable_summary(one.path()), stable_summary(two.path()));
+    assert_eq!(report.summary.counts.work.uncertified_cells, 0);
+    assert!(!one.path().join(".partial").exists());
+
+    // Every row against an independent cold solve at that point.
+    let csv = read(one.path(), "roots.csv");
+    let mut lines = csv.lines();
+    assert_eq!(lines.next().unwrap(), "speed_hz,hot_spots,branch,sigma,im,growth_per_s,frequency_hz,certified");
+    let mut rows = 0;
+    for line in lines {
+        let f: Vec<&str> = line.split(',').collect();
+        let speed: f64 = f[0].parse().unwrap();
+        let n: u32 = f[1].parse().unwrap();
+        let branch = Branch::from_name(f[2]).unwrap();
+        let (sigma, im): (f64, f64) = (f[3].parse().unwrap(), f[4].parse().unwrap());
+        assert_eq!(f[7], "true");
+        let m = CharacteristicMatrix::new(&def.params.mechanical, speed, ThermalRates::UNIT).unwrap();
+        let strip = solve_strip(&m, n, def.sigma_range, &[], &RootOptions::default()).unwrap();
+        let root = strip.branch(branch).unwrap().s;
+        assert!((root.re - sigma).abs() < 1e-9 && (root.im - im).abs() < 1e-9, "{line} vs {root}");
+        let growth: f64 = f[5].parse().unwrap();
+        assert!((growth - sigma * std::f64::consts::TAU * speed).abs() < 1e-12);
+        rows += 1;
+    }
+    assert_eq!(rows, def.cells() * 2);
+}
+
+#[test]
+fn resumed_run_writes_the_same_files() {
+    let def = sweep(RESONANCE);
+    let full = tempfile::tempdir().unwrap();
+    run_sweep(&def, &options(full.path(), 2), &|_| {}).unwrap();
+
+    // What an interrupted run leaves behind: checkpoints of some units, plus
+    // a stale temporary file.
+    let resumed = tempfile::tempdir().unwrap();
+    let rates = resolve_rates(&def).unwrap();
+    let partial = resumed.path().join(".partial");
+    std::fs::create_dir_all(&partial).unwrap();
+    assert!(unit_count(&def) >= 2);
+    save_checkpoint(resumed.path(), &def.fingerprint(), &compute_unit(&def, &rates, 0)).unwrap();
+    std::fs::write(partial.join(".unit-000001.json.tmp-1"), "{garbage").unwrap();
+    let mut opts = options(resumed.path(), 1);
+    opts.resume = true;
+    let report = run_sweep(&def, &opts, &|_| {}).unwrap();
+    assert_eq!(report.summary.run.resumed_units, 1);
+    for name in ["roots.csv", "bands.json"] {
+        assert_eq!(read(full.path(), name), read(resumed.path(), name), "{name}");
+    }
+    assert_eq!(stable_summary(full.path()), stable_summary(resumed.path()));
+
+    // A checkpoint of another sweep is ignored, not trusted.
+    let other = sweep(r#"{"speed_hz": {"from": 38.0, "to": 45.0, "step": 0.05}, "hot_spots": {"from": 9, "to": 11},
+        "rates": {"mode": "fixed", "beta": 0.99}}"#);
+    let stale = tempfile::tempdir().unwrap();
+    save_checkpoint(stale.path(), &other.fingerprint(), &compute_unit(&other, &resolve_rates(&other).unwrap(), 0))
+        .unwrap();
+    let mut opts = options(stale.path(), 2);
+    opts.resume = true;
+    let report = run_sweep(&def, &opts, &|_| {}).unwrap();
+    assert_eq!(report.summary.run.resumed_units, 0);
+    assert_eq!(read(full.path(), "roots.csv"), read(stale.path(), "roots.csv"));
+}
+
+/// σ of a branch at a speed, by a cold solve.
+fn sigma_at(def: &SweepDefinition, rates: ThermalRates, n: u32, branch: Branch, speed: f64) -> f64 {
+    let m = CharacteristicMatrix::new(&def.params.mechanical, speed, rates).unwrap();
+    solve_strip(&m, n, def.sigma_range, &[], &RootOptions::default()).unwrap().branch(branch).unwrap().s.re
+}
+
+fn check_edges_and_peaks(def: &SweepDefinition, dir: &Path, rates: ThermalRates) -> usize {
+    let bands = read_bands(dir).unwrap();
+    let mut edges = 0;
+    for band in &bands.bands {
+        let branch = Branch::from_name(&band.branch).unwrap();
+        for interval in &band.unstable {
+            for (edge, rising) in [(interval.from_hz, true), (interval.to_hz, false)] {
+                let Some(f) = edge else { continue };
+                let at = sigma_at(def, rates, band.hot_spots, branch, f);
+                assert!(at.abs() < 1e-9, "N = {} {}: σ({f}) = {at}", band.hot_spots, band.branch);
+                let (below, above) = (
+                    sigma_at(def, rates, band.hot_spots, branch, f - 1e-5),
+                    sigma_at(def, rates, band.hot_spots, branch, f + 1e-5),
+                );
+                assert!(if rising { below < 0.0 && above > 0.0 } else { below > 0.0 && above < 0.0 });
+                edges += 1;
+            }
+        }
+        for peak in &band.peaks {
+            let g = |f: f64| sigma_at(def, rates, band.hot_spots, branch, f) * std::f64::consts::TAU * f;
+            assert!((g(peak.speed_hz) - peak.growth_per_s).abs() < 1e-9);
+            assert!(g(peak.speed_hz - 1e-3) < peak.growth_per_s && g(peak.speed_hz + 1e-3) < peak.growth_per_s);
+        }
+    }
+    edges
+}
+
+#[test]
+fn band_edges_are_zeros_of_sigma_and_peaks_are_maxima() {
+    let def = sweep(RESONANCE);
+    let dir = tempfile::tempdir().unwrap();
+    run_sweep(&def, &options(dir.path(), 2), &|_| {}).unwrap();
+    let edges = check_edges_and_peaks(&def, dir.path(), ThermalRates::UNIT);
+    assert!(edges > 0, "the resonance grid crosses stability boundaries");
+}
+
+#[test]
+fn asymmetric_pads_and_rates_off_one() {
+    let text = r#"{"name": "asym", "params": {"mechanical": {"ci": 80.0, "co": 40.0, "ki": 7.5e6, "ko": 5.5e6}},
+        "speed_hz": {"from": 36.0, "to": 46.0, "step": 0.1}, "hot_spots": {"from": 9, "to": 11},
+        "rates": {"mode": "fixed", "alpha": 1.00002, "beta": 0.99995}}"#;
+    let def = sweep(text);
+    let dir = tempfile::tempdir().unwrap();
+    let report = run_sweep(&def, &options(dir.path(), 2), &|_| {}).unwrap();
+    let c = report.summary.counts;
+    assert_eq!(c.work.uncertified_cells, 0);
+    assert_eq!(c.work.missing_thermal_roots, 0);
+    assert_eq!(c.bands.branch_discontinuities, 0);
+    assert_eq!(c.bands.unrefined, 0);
+    let rates = ThermalRates { alpha: 1.00002, beta: 0.99995 };
+    check_edges_and_peaks(&def, dir.path(), rates);
+    // The rows honour the rates: compare one row with a direct solve.
+    let csv = read(dir.path(), "roots.csv");
+    let row: Vec<&str> = csv.lines().nth(1).unwrap().split(',').collect();
+    let s = sigma_at(&def, rates, row[1].parse().unwrap(), Branch::from_name(row[2]).unwrap(), row[0].parse().unwrap());
+    assert!((s - row[3].parse::<f64>().unwrap()).abs() < 1e-9);
+    assert!((s - sigma_at(&def, ThermalRates::UNIT, 9, Branch::from_name(row[2]).unwrap(), 36.0)).abs() > 1e-7);
+}
+
+#[test]
+fn too_many_cells_is_refused_unless_forced() {
+    let def = sweep(RESONANCE);
+    let dir = tempfile::tempdir().unwrap();
+    let mut opts = options(dir.path(), 1);
+    opts.max_cells = 10;
+    let err = run_sweep(&def, &opts, &|_| {}).unwrap_err();
+    assert!(err.to_string().contains("--force"), "{err}");
+    assert!(!dir.path().join("roots.csv").exists());
+    let huge = sweep(r#"{"speed_hz": {"from": 1, "to": 1000000, "step": 0.001}, "hot_spots": {"from": 1, "to": 1000}}"#);
+    let mut opts = options(dir.path(), 1);
+    opts.max_cells = u64::MAX;
+    let err = judder_sweep::check_size(&huge, &opts).unwrap_err();
+    assert!(err.to_string().contains("GiB"), "{err}");
+}
