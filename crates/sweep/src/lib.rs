@@ -89,11 +89,17 @@ fn available_memory_bytes() -> Option<f64> {
     Some(kib * 1024.0)
 }
 
-/// α, β at every grid speed.
+/// α, β at every grid speed: the fixed pair, or those of the Section 2
+/// thermal model (the last complete revolution before the braking time),
+/// each distinct speed computed once, in parallel, in input order.
 pub fn resolve_rates(def: &SweepDefinition) -> Result<Vec<ThermalRates>, SweepError> {
     match def.rates {
         RatesSpec::Fixed { alpha, beta } => Ok(vec![ThermalRates { alpha, beta }; def.speeds.len()]),
-        RatesSpec::Thermal { .. } => Err(SweepError::Thermal("the thermal-rates mode is not available yet".into())),
+        RatesSpec::Thermal { braking_time_s, refine } => {
+            let speeds: Vec<f64> = def.speeds.iter().collect();
+            judder_thermal::rates_for_speeds(&def.params.thermal, &speeds, braking_time_s, refine)
+                .map_err(|e| SweepError::Thermal(e.to_string()))
+        }
     }
 }
 
@@ -162,8 +168,10 @@ pub fn run_sweep(
             }
         }
         drop(results);
+        let grid_s = started.elapsed().as_secs_f64();
         let grid = Grid { def, rates: &rates, cells };
         let (bands, band_stats) = bands::analyse(&grid);
+        let bands_s = started.elapsed().as_secs_f64() - grid_s;
 
         let roots = output::write_roots(&out.join("roots.csv"), def, &grid.cells)?;
         let bands_file = BandsFile { schema_version: SCHEMA_VERSION, bands };
@@ -179,6 +187,9 @@ pub fn run_sweep(
             counts: Counts { cells: def.cells(), roots, work, bands: band_stats },
             run: RunInfo {
                 wall_time_s: started.elapsed().as_secs_f64(),
+                grid_s,
+                bands_s,
+                write_s: started.elapsed().as_secs_f64() - grid_s - bands_s,
                 threads,
                 resumed_units: resumed.load(Ordering::Relaxed) as usize,
             },

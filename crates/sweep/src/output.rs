@@ -47,6 +47,12 @@ pub struct Counts {
 pub struct RunInfo {
     /// Wall-clock time of this run, s.
     pub wall_time_s: f64,
+    /// Of which: solving the grid cells (including thermal rates), s.
+    pub grid_s: f64,
+    /// Band edges, peaks and continuity checks, s.
+    pub bands_s: f64,
+    /// Writing the result files, s.
+    pub write_s: f64,
     /// Worker threads.
     pub threads: usize,
     /// Units taken from checkpoints of an interrupted run.
@@ -104,33 +110,57 @@ impl SweepInfo {
     }
 }
 
+/// Speeds formatted per parallel task when writing roots.csv.
+const CSV_SPEEDS_PER_TASK: usize = 256;
+/// Tasks formatted before their text is written (bounds the memory held).
+const CSV_TASKS_PER_BATCH: usize = 32;
+
 /// Writes roots.csv: one row per thermal root per grid point, sorted by
 /// speed, then hot spots, then branch; numbers in shortest round-trip form.
-/// `cells[strip][speed]`. Returns the number of rows.
+/// `cells[strip][speed]`. Rows are formatted in parallel in blocks of speeds
+/// and written in order. Returns the number of rows.
 pub fn write_roots(path: &Path, def: &SweepDefinition, cells: &[Vec<Cell>]) -> Result<u64, SweepError> {
-    let mut rows = 0;
-    atomic_write_with(path, |w| {
-        writeln!(w, "{ROOTS_HEADER}")?;
-        for (k, speed) in def.speeds.iter().enumerate() {
+    use rayon::prelude::*;
+    use std::fmt::Write as _;
+
+    let format_block = |block: usize| -> (String, u64) {
+        let mut text = String::with_capacity(CSV_SPEEDS_PER_TASK * cells.len() * 2 * 110);
+        let mut rows = 0;
+        let end = ((block + 1) * CSV_SPEEDS_PER_TASK).min(def.speeds.len());
+        for k in block * CSV_SPEEDS_PER_TASK..end {
+            let speed = def.speeds.at(k);
             for strip in cells {
                 let cell = &strip[k];
                 for branch in THERMAL_BRANCHES {
                     if let Some(s) = cell.root(branch) {
-                        writeln!(
-                            w,
-                            "{},{},{},{},{},{},{},{}",
-                            fmt_f64(speed),
+                        // `{:?}` is Rust's shortest round-trip form (= fmt_f64).
+                        let _ = writeln!(
+                            text,
+                            "{speed:?},{},{},{:?},{:?},{:?},{:?},{}",
                             cell.hot_spots,
                             branch.name(),
-                            fmt_f64(s.re),
-                            fmt_f64(s.im),
-                            fmt_f64(s.re * std::f64::consts::TAU * speed),
-                            fmt_f64(s.im * speed),
+                            s.re,
+                            s.im,
+                            s.re * std::f64::consts::TAU * speed,
+                            s.im * speed,
                             cell.certified
-                        )?;
+                        );
                         rows += 1;
                     }
                 }
+            }
+        }
+        (text, rows)
+    };
+    let blocks = def.speeds.len().div_ceil(CSV_SPEEDS_PER_TASK);
+    let mut rows = 0;
+    atomic_write_with(path, |w| {
+        writeln!(w, "{ROOTS_HEADER}")?;
+        for batch in (0..blocks).collect::<Vec<_>>().chunks(CSV_TASKS_PER_BATCH) {
+            let texts: Vec<(String, u64)> = batch.par_iter().map(|&b| format_block(b)).collect();
+            for (text, n) in texts {
+                w.write_all(text.as_bytes())?;
+                rows += n;
             }
         }
         Ok(())

@@ -186,3 +186,31 @@ fn too_many_cells_is_refused_unless_forced() {
     let err = judder_sweep::check_size(&huge, &opts).unwrap_err();
     assert!(err.to_string().contains("GiB"), "{err}");
 }
+
+#[test]
+fn thermal_rates_mode_uses_the_section_2_model() {
+    let def = sweep(
+        r#"{"name": "thermal", "speed_hz": {"values": [20.0, 41.39, 80.0]}, "hot_spots": {"from": 9, "to": 10},
+            "rates": {"mode": "thermal", "braking_time_s": 2}}"#,
+    );
+    let dir = tempfile::tempdir().unwrap();
+    run_sweep(&def, &options(dir.path(), 2), &|_| {}).unwrap();
+    let csv = read(dir.path(), "rates.csv");
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("speed_hz,alpha,beta"));
+    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect();
+    assert_eq!(rows.len(), 3);
+    for row in &rows {
+        let direct =
+            judder_thermal::rates_at(&def.params.thermal, std::f64::consts::TAU * row[0], 2.0, 4).unwrap();
+        assert_eq!((row[1], row[2]), (direct.alpha, direct.beta));
+        assert!(row[1] > 1.0 && row[1] - 1.0 < 1e-4 && row[2] < 1.0 && 1.0 - row[2] < 1e-4, "{row:?}");
+    }
+    // The roots are those of A(s) with these rates.
+    let roots = read(dir.path(), "roots.csv");
+    let row: Vec<&str> = roots.lines().find(|l| l.starts_with("41.39,10,anti-phase")).unwrap().split(',').collect();
+    let rates = ThermalRates { alpha: rows[1][1], beta: rows[1][2] };
+    let want = sigma_at(&def, rates, 10, Branch::AntiPhase, 41.39);
+    assert!((want - row[3].parse::<f64>().unwrap()).abs() < 1e-9);
+    assert!((want - sigma_at(&def, ThermalRates::UNIT, 10, Branch::AntiPhase, 41.39)).abs() > 1e-9);
+}

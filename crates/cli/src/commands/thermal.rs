@@ -1,0 +1,178 @@
+//! `judder thermal`: the disc temperature model of Section 2 at one speed.
+
+use std::f64::consts::PI;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use judder_io::{atomic_write_with, fmt_f64};
+use judder_thermal::{ThermalHistory, ThermalRun, simulate};
+use serde::Serialize;
+
+use super::{ParamsArg, print_json};
+use crate::failure::{Failure, InputContext};
+
+/// Disc temperature, thickness and the thermal rates α, β at one speed
+/// (Section 2: Eqs. 5–9, Figs. 2–4).
+///
+/// Solves the 1-D heat equation through the disc thickness by the explicit
+/// scheme of Eq. 5 (Table 1's n elements, ghost-node flux boundary), heating
+/// both faces under the pads for 1/6 of every revolution (q_in = μFrω/A) and
+/// cooling them by rotating-disc convection and radiation for the other 5/6.
+/// Prints the pad heat flux, the convection coefficient, the cooling loss at
+/// T_w, the time step, the temperatures and thickness at the end, and α, β of
+/// the last complete revolution (Eq. 9).
+#[derive(Debug, clap::Args)]
+#[command(group(clap::ArgGroup::new("speed").required(true).args(["speed_hz", "omega"])))]
+pub struct Args {
+    /// Rotation speed of the disc f, Hz (revolutions per second; ω = 2πf).
+    #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
+    speed_hz: Option<f64>,
+    /// Angular speed of the disc ω, rad/s (the paper's Section 2 example: 251).
+    #[arg(long, value_name = "RAD_S", allow_negative_numbers = true)]
+    omega: Option<f64>,
+    /// Braking duration, s (constant speed throughout).
+    #[arg(long, value_name = "S", default_value_t = 10.0, allow_negative_numbers = true)]
+    duration: f64,
+    /// Refinement factor K ≥ 1: the time step is T/M with M = K × the smallest
+    /// multiple of 6 that meets Eq. 6 (Δt ≤ Δz²/(2κ)).
+    #[arg(long, value_name = "K", default_value_t = ThermalRun::DEFAULT_REFINE, allow_negative_numbers = true)]
+    refine: u32,
+    /// Steps per revolution M instead of --refine: a positive multiple of 6
+    /// meeting Eq. 6 (a value that violates it is refused, with the smallest
+    /// valid M).
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    steps_per_rev: Option<u64>,
+    #[command(flatten)]
+    params: ParamsArg,
+    /// Write thermal.csv (t_s, surface temperatures and mean in K, thickness
+    /// in m; at most ~20 000 rows, always the last step) and revolutions.csv
+    /// (index, t_entry_s, u_in_m, u_out_m, alpha, beta) into DIR.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Print JSON: {"omega_rad_s", "speed_hz", "q_in_w_m2", "h_w_m2k",
+    /// "loss_ratio" (a fraction), "dt_s", "dt_max_s", "steps_per_rev", "alpha",
+    /// "beta", "final": {"surface_inner_k", "surface_outer_k", "mean_k",
+    /// "thickness_m"}, "energy_error"}.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Serialize)]
+struct ThermalJson {
+    omega_rad_s: f64,
+    speed_hz: f64,
+    q_in_w_m2: f64,
+    h_w_m2k: f64,
+    loss_ratio: f64,
+    dt_s: f64,
+    dt_max_s: f64,
+    steps_per_rev: u64,
+    alpha: f64,
+    beta: f64,
+    #[serde(rename = "final")]
+    last: FinalJson,
+    energy_error: f64,
+}
+
+#[derive(Serialize)]
+struct FinalJson {
+    surface_inner_k: f64,
+    surface_outer_k: f64,
+    mean_k: f64,
+    thickness_m: f64,
+}
+
+pub fn run(args: &Args) -> Result<(), Failure> {
+    let params = args.params.load()?;
+    let run = match (args.speed_hz, args.omega) {
+        (Some(f), _) => ThermalRun::at_speed_hz(f, args.duration).input()?,
+        (None, Some(omega)) => ThermalRun::new(omega, args.duration),
+        (None, None) => unreachable!("clap requires --speed-hz or --omega"),
+    };
+    let run = ThermalRun { refine: args.refine, steps_per_rev: args.steps_per_rev, ..run };
+    let history = simulate(&params.thermal, &run).input()?;
+    let rates = history.last_rates();
+    if let Some(dir) = &args.out {
+        write_files(dir, &history)?;
+    }
+    let last = *history.final_sample();
+    let speed_hz = args.speed_hz.unwrap_or(history.omega_rad_s / (2.0 * PI));
+    if args.json {
+        let rates = rates.input()?;
+        return print_json(&ThermalJson {
+            omega_rad_s: history.omega_rad_s,
+            speed_hz,
+            q_in_w_m2: history.q_in_w_m2,
+            h_w_m2k: history.h_w_m2k,
+            loss_ratio: history.loss_ratio,
+            dt_s: history.dt_s,
+            dt_max_s: history.dt_max_s,
+            steps_per_rev: history.steps_per_rev,
+            alpha: rates.alpha,
+            beta: rates.beta,
+            last: FinalJson {
+                surface_inner_k: last.surface_inner_k,
+                surface_outer_k: last.surface_outer_k,
+                mean_k: last.mean_k,
+                thickness_m: last.thickness_m,
+            },
+            energy_error: history.energy_error,
+        });
+    }
+    println!(
+        "Disc temperature at ω = {} rad/s (f = {:.4} Hz), {} steps to t = {:.6} s (Section 2, Eqs. 5–9)",
+        history.omega_rad_s, speed_hz, history.total_steps, last.t_s
+    );
+    let line = |label: &str, text: String| println!("  {label:<26}{text}");
+    line("pad heat flux q_in", format!("{:.5e} W/m² (Eq. 2)", history.q_in_w_m2));
+    line("convection h", format!("{:.3} W/(m² K)", history.h_w_m2k));
+    line("cooling loss at T_w", format!("{:.4} % of q_in", 100.0 * history.loss_ratio));
+    line(
+        "time step",
+        format!(
+            "dt = {:.5e} s, M = {} per revolution (Eq. 6: dt ≤ {:.5e} s, M ≥ {})",
+            history.dt_s, history.steps_per_rev, history.dt_max_s, history.min_steps_per_rev
+        ),
+    );
+    line(
+        "at the end",
+        format!(
+            "inner face {:.2} K, outer face {:.2} K, mean {:.2} K (Eq. 7)",
+            last.surface_inner_k, last.surface_outer_k, last.mean_k
+        ),
+    );
+    line("thickness", format!("{:.9} m (Eq. 8)", last.thickness_m));
+    match (history.last_revolution(), rates) {
+        (Some(revolution), Ok(rates)) => line(
+            &format!("last revolution (#{})", revolution.index),
+            format!("alpha = {:.12}, beta = {:.12} (Eq. 9)", rates.alpha, rates.beta),
+        ),
+        _ => line("alpha, beta", "n/a: no complete revolution".into()),
+    }
+    line("energy balance", format!("relative error {:.1e}", history.energy_error));
+    Ok(())
+}
+
+fn write_files(dir: &Path, history: &ThermalHistory) -> Result<(), Failure> {
+    std::fs::create_dir_all(dir)
+        .map_err(|e| anyhow::anyhow!("cannot create output directory {}: {e}", dir.display()))
+        .input()?;
+    atomic_write_with(&dir.join("thermal.csv"), |w: &mut dyn Write| {
+        writeln!(w, "t_s,surface_inner_k,surface_outer_k,mean_k,thickness_m")?;
+        for s in &history.samples {
+            let row = [s.t_s, s.surface_inner_k, s.surface_outer_k, s.mean_k, s.thickness_m];
+            writeln!(w, "{}", row.map(fmt_f64).join(","))?;
+        }
+        Ok(())
+    })
+    .map_err(|e| Failure::Runtime(e.into()))?;
+    atomic_write_with(&dir.join("revolutions.csv"), |w: &mut dyn Write| {
+        writeln!(w, "index,t_entry_s,u_in_m,u_out_m,alpha,beta")?;
+        for r in &history.revolutions {
+            let values = [r.t_entry_s, r.u_in_m, r.u_out_m, r.alpha, r.beta].map(fmt_f64).join(",");
+            writeln!(w, "{},{values}", r.index)?;
+        }
+        Ok(())
+    })
+    .map_err(|e| Failure::Runtime(e.into()))
+}
