@@ -35,6 +35,18 @@ enum Command {
     Modes(commands::modes::Args),
     /// Every characteristic root of one hot-spot strip at one speed, certified.
     Roots(commands::roots::Args),
+    /// Disc temperature, thickness and thermal rates α, β at one speed (Section 2).
+    Thermal(commands::thermal::Args),
+    /// Stability map of a sweep over speed × hot-spot number (Fig. 6).
+    Sweep(commands::sweep::Args),
+    /// Bands and peaks of a finished sweep, most dangerous first.
+    Bands(commands::bands::Args),
+    /// Time-domain simulation at one speed, compared with the linear analysis (Figs. 7–10).
+    Simulate(commands::simulate::Args),
+    /// Draw every chart of a results directory into DIR/charts/ (SVG, PNG).
+    Plot(commands::plot::Args),
+    /// Write DIR/report.html: parameters, bands, charts, provenance in one file.
+    Report(commands::report::Args),
 }
 
 fn main() -> ExitCode {
@@ -60,6 +72,12 @@ fn main() -> ExitCode {
         Command::Params(args) => commands::params::run(&args),
         Command::Modes(args) => commands::modes::run(&args),
         Command::Roots(args) => commands::roots::run(&args),
+        Command::Thermal(args) => commands::thermal::run(&args),
+        Command::Sweep(args) => commands::sweep::run(&args),
+        Command::Bands(args) => commands::bands::run(&args),
+        Command::Simulate(args) => commands::simulate::run(&args),
+        Command::Plot(args) => commands::plot::run(&args),
+        Command::Report(args) => commands::report::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -89,7 +89,17 @@ fn a_killed_sweep_resumes_to_the_same_files() {
     let partial = out.join(".partial");
     let started = Instant::now();
     loop {
-        let done = std::fs::read_dir(&partial).map(|d| d.count()).unwrap_or(0);
+        // Finished checkpoints only, not the temporary files being written.
+        let done = std::fs::read_dir(&partial)
+            .map(|d| {
+                d.filter_map(Result::ok)
+                    .filter(|e| {
+                        let name = e.file_name().to_string_lossy().into_owned();
+                        name.starts_with("unit-") && name.ends_with(".json")
+                    })
+                    .count()
+            })
+            .unwrap_or(0);
         if done >= 3 || started.elapsed() > Duration::from_secs(60) {
             break;
         }
@@ -116,11 +126,35 @@ fn bad_sweeps_exit_2_with_one_line() {
     let cases = [
         ("missing.json", None, "cannot read sweep file"),
         ("malformed.json", Some("{\"speed_hz\": "), "malformed.json"),
-        ("reversed.json", Some(r#"{"speed_hz": {"from": 50, "to": 40, "step": 1}, "hot_spots": {"from": 1, "to": 2}}"#), "reversed"),
-        ("step.json", Some(r#"{"speed_hz": {"from": 40, "to": 50, "step": 0}, "hot_spots": {"from": 1, "to": 2}}"#), "step"),
-        ("unknown.json", Some(r#"{"speed_hz": {"values": [40]}, "hot_spots": {"from": 1, "to": 2}, "speeds": 3}"#), "unknown field"),
-        ("mass.json", Some(r#"{"params": {"mechanical": {"m2": -1}}, "speed_hz": {"values": [40]}, "hot_spots": {"from": 1, "to": 2}}"#), "m2"),
-        ("huge.json", Some(r#"{"speed_hz": {"from": 1, "to": 100000, "step": 0.0001}, "hot_spots": {"from": 1, "to": 300}}"#), "--force"),
+        (
+            "reversed.json",
+            Some(r#"{"speed_hz": {"from": 50, "to": 40, "step": 1}, "hot_spots": {"from": 1, "to": 2}}"#),
+            "reversed",
+        ),
+        (
+            "step.json",
+            Some(r#"{"speed_hz": {"from": 40, "to": 50, "step": 0}, "hot_spots": {"from": 1, "to": 2}}"#),
+            "step",
+        ),
+        (
+            "unknown.json",
+            Some(r#"{"speed_hz": {"values": [40]}, "hot_spots": {"from": 1, "to": 2}, "speeds": 3}"#),
+            "unknown field",
+        ),
+        (
+            "mass.json",
+            Some(
+                r#"{"params": {"mechanical": {"m2": -1}}, "speed_hz": {"values": [40]}, "hot_spots": {"from": 1, "to": 2}}"#,
+            ),
+            "m2",
+        ),
+        (
+            "huge.json",
+            Some(
+                r#"{"speed_hz": {"from": 1, "to": 100000, "step": 0.0001}, "hot_spots": {"from": 1, "to": 300}}"#,
+            ),
+            "--force",
+        ),
     ];
     for (name, text, needle) in cases {
         let path = match text {
@@ -144,4 +178,22 @@ fn bad_sweeps_exit_2_with_one_line() {
     let run = judder(&["bands", empty.to_str().unwrap()]);
     assert_eq!(run.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&run.stderr).contains("bands.json"));
+}
+
+#[test]
+fn checkpoints_are_never_discarded_silently() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = write(dir.path(), "s.json", SMALL);
+    let out = dir.path().join("out");
+    let partial = out.join(".partial");
+    std::fs::create_dir_all(&partial).unwrap();
+    std::fs::write(partial.join("unit-000000.json"), "{}").unwrap();
+    let run = judder(&["sweep", &sweep, "--out", out.to_str().unwrap(), "--quiet"]);
+    assert_eq!(run.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(stderr.contains("--resume") && stderr.contains("--restart"), "{stderr}");
+    assert!(partial.join("unit-000000.json").exists());
+    let run = judder(&["sweep", &sweep, "--out", out.to_str().unwrap(), "--quiet", "--restart"]);
+    assert!(run.status.success());
+    assert!(!partial.exists());
 }

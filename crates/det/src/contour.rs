@@ -297,7 +297,11 @@ impl SegmentSamples {
         // Error of moment k relative to the size r^k of ζ^k on the segment,
         // with QUADPACK's estimate min(d, (200 d)^1.5) for the Kronrod result
         // given the Gauss–Kronrod difference d (Piessens et al., 1983).
-        let r = ((self.a - center) / scale).norm_sqr().max(((self.b - center) / scale).norm_sqr()).max(1.0).sqrt();
+        let r = ((self.a - center) / scale)
+            .norm_sqr()
+            .max(((self.b - center) / scale).norm_sqr())
+            .max(1.0)
+            .sqrt();
         let mut size = 1.0;
         let mut difference_squared = 0.0_f64;
         for (k, g) in kronrod.iter().zip(&gauss) {
@@ -337,7 +341,11 @@ pub struct EdgeQuadrature {
 impl EdgeQuadrature {
     /// The same quadrature for the edge traversed end → start.
     fn reversed(&self) -> Self {
-        Self { start: self.end, end: self.start, segments: self.segments.iter().rev().map(SegmentSamples::reversed).collect() }
+        Self {
+            start: self.end,
+            end: self.start,
+            segments: self.segments.iter().rev().map(SegmentSamples::reversed).collect(),
+        }
     }
 }
 
@@ -437,7 +445,11 @@ fn integrate_edge<F: LogDerivative + ?Sized>(
     let mut stack = vec![(a, b, 0u32)];
     while let Some((sa, sb, depth)) = stack.pop() {
         let seg = sample_segment(f, sa, sb, bound, evaluations).map_err(|(at, finite)| {
-            if finite { ContourFailure::NearRoot { edge, at } } else { ContourFailure::NonFinite { edge, at } }
+            if finite {
+                ContourFailure::NearRoot { edge, at }
+            } else {
+                ContourFailure::NonFinite { edge, at }
+            }
         })?;
         if let Some(sum) = accept(&seg) {
             segments.push(seg);

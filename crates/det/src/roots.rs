@@ -133,7 +133,13 @@ pub fn find_roots_sharing<F: LogDerivative + ?Sized>(
     let mut contour = *region;
     for attempt in 0..=OUTWARD_MOVES.len() {
         let shared = if attempt == 0 { shared } else { &[] };
-        match contour::integrate_sharing(f, &contour, &options.contour, &mut stats.contour_evaluations, shared) {
+        match contour::integrate_sharing(
+            f,
+            &contour,
+            &options.contour,
+            &mut stats.contour_evaluations,
+            shared,
+        ) {
             Ok((ints, own)) => {
                 stats.contours += 1;
                 if attempt == 0 {

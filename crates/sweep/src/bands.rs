@@ -102,7 +102,14 @@ impl Grid<'_> {
 
     /// The root of `branch` in strip `n` at any speed in [f_k, f_{k+1}],
     /// seeded from the grid roots at k and k + 1.
-    fn probe(&self, n: u32, branch: Branch, speed: f64, (f0, s0): (f64, Complex64), (f1, s1): (f64, Complex64)) -> Option<Complex64> {
+    fn probe(
+        &self,
+        n: u32,
+        branch: Branch,
+        speed: f64,
+        (f0, s0): (f64, Complex64),
+        (f1, s1): (f64, Complex64),
+    ) -> Option<Complex64> {
         let t = (speed - f0) / (f1 - f0);
         let hint = s0 + (s1 - s0) * t;
         let strip = solve_cell(self.def, speed, self.rates_at(speed), n, &[hint]);
@@ -212,11 +219,13 @@ fn analyse_branch(grid: &Grid, strip: usize, branch: Branch) -> (Band, BandStats
             None => stats.unrefined += 1,
         }
     }
-    let endpoints = [points.first(), points.last()]
-        .into_iter()
-        .flatten()
-        .map(|&(_, f, s)| Peak { speed_hz: f, growth_per_s: growth(f, s), frequency_hz: s.im * f });
-    let peak = peaks.iter().copied().chain(endpoints).max_by(|a, b| a.growth_per_s.total_cmp(&b.growth_per_s));
+    let endpoints = [points.first(), points.last()].into_iter().flatten().map(|&(_, f, s)| Peak {
+        speed_hz: f,
+        growth_per_s: growth(f, s),
+        frequency_hz: s.im * f,
+    });
+    let peak =
+        peaks.iter().copied().chain(endpoints).max_by(|a, b| a.growth_per_s.total_cmp(&b.growth_per_s));
     (Band { hot_spots: n, branch: branch.name().to_owned(), unstable, peak, peaks }, stats)
 }
 
@@ -231,7 +240,9 @@ fn continuous_step(grid: &Grid, strip: usize, branch: Branch, other: Branch, k: 
     };
     let predicted = match cells.get(k.wrapping_sub(2)).and_then(|c| c.root(branch)) {
         Some(s_prev2) if k >= 2 => {
-            s_prev + (s_prev - s_prev2) * ((speeds.at(k) - speeds.at(k - 1)) / (speeds.at(k - 1) - speeds.at(k - 2)))
+            s_prev
+                + (s_prev - s_prev2)
+                    * ((speeds.at(k) - speeds.at(k - 1)) / (speeds.at(k - 1) - speeds.at(k - 2)))
         }
         _ => s_prev,
     };

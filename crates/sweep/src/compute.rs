@@ -5,7 +5,9 @@
 //! continues along speed from there. Units can therefore run in any order, on
 //! any thread or machine, and their results are assembled by index.
 
-use judder_det::{Branch, CharacteristicMatrix, RootOptions, SolveStats, StripSolution, StripSolver, solve_strip};
+use judder_det::{
+    Branch, CharacteristicMatrix, RootOptions, SolveStats, StripSolution, StripSolver, solve_strip,
+};
 use judder_model::ThermalRates;
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
@@ -178,8 +180,12 @@ pub fn compute_unit(def: &SweepDefinition, rates: &[ThermalRates], index: usize)
                     None => history.clear(),
                 }
             }
-            let mechanical_sigma =
-                solution.roots.iter().filter(|r| r.branch == Branch::Mechanical).map(|r| r.s.re).reduce(f64::max);
+            let mechanical_sigma = solution
+                .roots
+                .iter()
+                .filter(|r| r.branch == Branch::Mechanical)
+                .map(|r| r.s.re)
+                .reduce(f64::max);
             stats.cells += 1;
             stats.uncertified_cells += u64::from(!solution.certified);
             stats.missing_thermal_roots += u64::from(a.is_none()) + u64::from(i.is_none());

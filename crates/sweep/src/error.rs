@@ -35,7 +35,9 @@ pub enum SweepError {
         limit: u64,
     },
     /// The grid's results would not fit in memory.
-    #[error("the grid needs about {needed_gib:.1} GiB of memory for its results, more than the {available_gib:.1} GiB available")]
+    #[error(
+        "the grid needs about {needed_gib:.1} GiB of memory for its results, more than the {available_gib:.1} GiB available"
+    )]
     TooLarge {
         /// Estimated need.
         needed_gib: f64,
@@ -49,6 +51,18 @@ pub enum SweepError {
         path: PathBuf,
         /// What is wrong.
         message: String,
+    },
+    /// The output directory holds checkpoints of an interrupted run.
+    #[error(
+        "{} holds {checkpoints} checkpoint file(s) of an interrupted sweep: pass --resume to continue it \
+         or --restart to discard them",
+        dir.display()
+    )]
+    Interrupted {
+        /// The checkpoint directory.
+        dir: PathBuf,
+        /// Files in it.
+        checkpoints: usize,
     },
     /// The thermal model failed for a speed of the grid.
     #[error("thermal rates: {0}")]

@@ -26,8 +26,8 @@ use rayon::prelude::*;
 
 pub use error::SweepError;
 pub use spec::{
-    HotSpotAxis, PAPER_SWEEP, RatesSpec, SigmaRange, SpeedAxis, SpeedGrid, SweepDefinition, SweepFile, load_sweep,
-    paper_sweep, parse_sweep,
+    HotSpotAxis, PAPER_SWEEP, RatesSpec, SigmaRange, SpeedAxis, SpeedGrid, SweepDefinition, SweepFile,
+    load_sweep, paper_sweep, parse_sweep,
 };
 
 use crate::bands::Grid;
@@ -48,6 +48,10 @@ pub struct RunOptions {
     pub out_dir: PathBuf,
     /// Continue from the checkpoints of an interrupted run.
     pub resume: bool,
+    /// Discard the checkpoints of an interrupted run and start over. Without
+    /// `resume` or `restart`, a directory holding checkpoints is refused, so
+    /// that finished work is never thrown away by accident.
+    pub restart: bool,
     /// Worker threads; 0 = one per core.
     pub threads: usize,
     /// Refuse grids with more cells than this unless `force`.
@@ -120,6 +124,10 @@ pub fn run_sweep(
     let io_error = |source| SweepError::Io(judder_io::IoError::Write { path: out.clone(), source });
     let partial = output::checkpoint_dir(out);
     if !options.resume && partial.exists() {
+        let checkpoints = std::fs::read_dir(&partial).map_err(io_error)?.count();
+        if checkpoints > 0 && !options.restart {
+            return Err(SweepError::Interrupted { dir: partial, checkpoints });
+        }
         std::fs::remove_dir_all(&partial).map_err(io_error)?;
     }
     std::fs::create_dir_all(&partial).map_err(io_error)?;
@@ -139,18 +147,21 @@ pub fn run_sweep(
         let results: Vec<UnitResult> = (0..units)
             .into_par_iter()
             .map(|index| {
-                let unit = match options.resume.then(|| output::load_checkpoint(out, index, &fingerprint)).flatten() {
-                    Some(unit) => {
-                        resumed.fetch_add(1, Ordering::Relaxed);
-                        unit
-                    }
-                    None => {
-                        let unit = compute_unit(def, &rates, index);
-                        output::save_checkpoint(out, &fingerprint, &unit)?;
-                        unit
-                    }
-                };
-                let cells = done.fetch_add(unit.cells.len() as u64, Ordering::Relaxed) + unit.cells.len() as u64;
+                let unit =
+                    match options.resume.then(|| output::load_checkpoint(out, index, &fingerprint)).flatten()
+                    {
+                        Some(unit) => {
+                            resumed.fetch_add(1, Ordering::Relaxed);
+                            unit
+                        }
+                        None => {
+                            let unit = compute_unit(def, &rates, index);
+                            output::save_checkpoint(out, &fingerprint, &unit)?;
+                            unit
+                        }
+                    };
+                let cells =
+                    done.fetch_add(unit.cells.len() as u64, Ordering::Relaxed) + unit.cells.len() as u64;
                 progress(cells);
                 Ok(unit)
             })
@@ -170,10 +181,15 @@ pub fn run_sweep(
         drop(results);
         let grid_s = started.elapsed().as_secs_f64();
         let grid = Grid { def, rates: &rates, cells };
-        let (bands, band_stats) = bands::analyse(&grid);
-        let bands_s = started.elapsed().as_secs_f64() - grid_s;
-
-        let roots = output::write_roots(&out.join("roots.csv"), def, &grid.cells)?;
+        // The band analysis (compute) overlaps writing roots.csv (mostly I/O).
+        let ((bands, band_stats, bands_s), roots) = rayon::join(
+            || {
+                let (bands, stats) = bands::analyse(&grid);
+                (bands, stats, started.elapsed().as_secs_f64() - grid_s)
+            },
+            || output::write_roots(&out.join("roots.csv"), def, &grid.cells),
+        );
+        let roots = roots?;
         let bands_file = BandsFile { schema_version: SCHEMA_VERSION, bands };
         output::write_json(&out.join("bands.json"), &bands_file)?;
         if matches!(def.rates, RatesSpec::Thermal { .. }) {
@@ -184,12 +200,12 @@ pub fn run_sweep(
             program: format!("judder {}", env!("CARGO_PKG_VERSION")),
             sweep: SweepInfo::of(def),
             params: judder_io::ParamsDocument::full(&def.params),
-            counts: Counts { cells: def.cells(), roots, work, bands: band_stats },
+            counts: Counts { roots, work, bands: band_stats },
             run: RunInfo {
                 wall_time_s: started.elapsed().as_secs_f64(),
                 grid_s,
                 bands_s,
-                write_s: started.elapsed().as_secs_f64() - grid_s - bands_s,
+                write_s: started.elapsed().as_secs_f64() - grid_s,
                 threads,
                 resumed_units: resumed.load(Ordering::Relaxed) as usize,
             },

@@ -92,7 +92,12 @@ pub fn brent_zero(
 /// interval of width ≤ `tolerance`; returns (x, g(x)). None if a probe fails.
 /// As for any comparison-based search, x is determined only to about
 /// √(ε_g/|g''|), where ε_g is the absolute accuracy of g.
-pub fn golden_max(mut g: impl FnMut(f64) -> Option<f64>, a: f64, b: f64, tolerance: f64) -> Option<(f64, f64)> {
+pub fn golden_max(
+    mut g: impl FnMut(f64) -> Option<f64>,
+    a: f64,
+    b: f64,
+    tolerance: f64,
+) -> Option<(f64, f64)> {
     let ratio = 0.5 * (5f64.sqrt() - 1.0);
     let (mut a, mut b) = (a, b);
     let mut x1 = b - ratio * (b - a);

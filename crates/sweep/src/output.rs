@@ -30,11 +30,9 @@ pub struct BandsFile {
 /// shard layout or resumption.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct Counts {
-    /// Grid cells.
-    pub cells: u64,
     /// Rows of roots.csv.
     pub roots: u64,
-    /// Work of the grid solves.
+    /// Work of the grid solves (including the number of cells).
     #[serde(flatten)]
     pub work: WorkStats,
     /// Work of the band analysis.
@@ -49,9 +47,10 @@ pub struct RunInfo {
     pub wall_time_s: f64,
     /// Of which: solving the grid cells (including thermal rates), s.
     pub grid_s: f64,
-    /// Band edges, peaks and continuity checks, s.
+    /// Band edges, peaks and continuity checks, s (overlapping the
+    /// writing of roots.csv).
     pub bands_s: f64,
-    /// Writing the result files, s.
+    /// Writing the result files, s, counted from the end of the grid.
     pub write_s: f64,
     /// Worker threads.
     pub threads: usize,
@@ -192,7 +191,8 @@ pub fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), SweepError
 pub fn read_json<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T, SweepError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| SweepError::Results { path: path.to_owned(), message: e.to_string() })?;
-    serde_json::from_str(&text).map_err(|e| SweepError::Results { path: path.to_owned(), message: e.to_string() })
+    serde_json::from_str(&text)
+        .map_err(|e| SweepError::Results { path: path.to_owned(), message: e.to_string() })
 }
 
 /// Reads bands.json of a results directory.

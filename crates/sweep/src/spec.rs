@@ -397,7 +397,8 @@ mod tests {
 
     #[test]
     fn minimal_file_and_value_list() {
-        let def = parse(r#"{"speed_hz": {"values": [20, 41.39]}, "hot_spots": {"from": 9, "to": 11}}"#).unwrap();
+        let def =
+            parse(r#"{"speed_hz": {"values": [20, 41.39]}, "hot_spots": {"from": 9, "to": 11}}"#).unwrap();
         assert_eq!(def.speeds.iter().collect::<Vec<_>>(), vec![20.0, 41.39]);
         assert_eq!(def.hot_spots, vec![9, 10, 11]);
         assert_eq!(def.rates, RatesSpec::Fixed { alpha: 1.0, beta: 1.0 });
@@ -423,19 +424,46 @@ mod tests {
             (r#"{"hot_spots": {"from": 1, "to": 3}}"#, "speed_hz"),
             (r#"{"speed_hz": {"from": 10, "to": 20, "step": 1}}"#, "hot_spots"),
             (r#"{"speed_hz": {"from": 10, "to": 20, "step": 0}, "hot_spots": {"from": 1, "to": 3}}"#, "step"),
-            (r#"{"speed_hz": {"from": 10, "to": 20, "step": -1}, "hot_spots": {"from": 1, "to": 3}}"#, "step"),
-            (r#"{"speed_hz": {"from": 20, "to": 10, "step": 1}, "hot_spots": {"from": 1, "to": 3}}"#, "reversed"),
-            (r#"{"speed_hz": {"from": 0, "to": 10, "step": 1}, "hot_spots": {"from": 1, "to": 3}}"#, "positive"),
+            (
+                r#"{"speed_hz": {"from": 10, "to": 20, "step": -1}, "hot_spots": {"from": 1, "to": 3}}"#,
+                "step",
+            ),
+            (
+                r#"{"speed_hz": {"from": 20, "to": 10, "step": 1}, "hot_spots": {"from": 1, "to": 3}}"#,
+                "reversed",
+            ),
+            (
+                r#"{"speed_hz": {"from": 0, "to": 10, "step": 1}, "hot_spots": {"from": 1, "to": 3}}"#,
+                "positive",
+            ),
             (r#"{"speed_hz": {"values": []}, "hot_spots": {"from": 1, "to": 3}}"#, "empty"),
             (r#"{"speed_hz": {"values": [3, 2]}, "hot_spots": {"from": 1, "to": 3}}"#, "increasing"),
             (r#"{"speed_hz": {"values": [3]}, "hot_spots": {"from": 0, "to": 3}}"#, "at least 1"),
             (r#"{"speed_hz": {"values": [3]}, "hot_spots": {"from": 5, "to": 3}}"#, "reversed"),
-            (r#"{"speed_hz": {"values": [3]}, "hot_spots": {"from": 1, "to": 3}, "speed": 1}"#, "unknown field"),
-            (r#"{"speed_hz": {"values": [3]}, "hot_spots": {"from": 1, "to": 3}, "rates": {"mode": "magic"}}"#, "magic"),
-            (r#"{"speed_hz": {"values": [3]}, "hot_spots": {"from": 1, "to": 3}, "rates": {"mode": "fixed", "beta": -1}}"#, "beta"),
-            (r#"{"speed_hz": {"values": [3]}, "hot_spots": {"from": 1, "to": 3}, "region": {"sigma_min": 1}}"#, "region"),
-            (r#"{"speed_hz": {"values": [3]}, "hot_spots": {"from": 1, "to": 3}, "params": {"mechanical": {"m1": -1}}}"#, "m1"),
-            (r#"{"speed_hz": {"values": [3]}, "hot_spots": {"from": 1, "to": 3}, "params_file": "/no/such.json"}"#, "cannot read"),
+            (
+                r#"{"speed_hz": {"values": [3]}, "hot_spots": {"from": 1, "to": 3}, "speed": 1}"#,
+                "unknown field",
+            ),
+            (
+                r#"{"speed_hz": {"values": [3]}, "hot_spots": {"from": 1, "to": 3}, "rates": {"mode": "magic"}}"#,
+                "magic",
+            ),
+            (
+                r#"{"speed_hz": {"values": [3]}, "hot_spots": {"from": 1, "to": 3}, "rates": {"mode": "fixed", "beta": -1}}"#,
+                "beta",
+            ),
+            (
+                r#"{"speed_hz": {"values": [3]}, "hot_spots": {"from": 1, "to": 3}, "region": {"sigma_min": 1}}"#,
+                "region",
+            ),
+            (
+                r#"{"speed_hz": {"values": [3]}, "hot_spots": {"from": 1, "to": 3}, "params": {"mechanical": {"m1": -1}}}"#,
+                "m1",
+            ),
+            (
+                r#"{"speed_hz": {"values": [3]}, "hot_spots": {"from": 1, "to": 3}, "params_file": "/no/such.json"}"#,
+                "cannot read",
+            ),
             (r#"{"name": "../x", "speed_hz": {"values": [3]}, "hot_spots": {"from": 1, "to": 3}}"#, "name"),
         ] {
             let err = parse(text).expect_err(text).to_string();

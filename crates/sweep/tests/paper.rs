@@ -9,11 +9,17 @@ use judder_sweep::{RunOptions, paper_sweep, run_sweep};
 fn fig_6_peaks() {
     let def = paper_sweep();
     let dir = tempfile::tempdir().unwrap();
-    let options =
-        RunOptions { out_dir: dir.path().to_owned(), resume: false, threads: 0, max_cells: 1_000_000, force: false };
+    let options = RunOptions {
+        out_dir: dir.path().to_owned(),
+        resume: false,
+        restart: false,
+        threads: 0,
+        max_cells: 1_000_000,
+        force: false,
+    };
     let report = run_sweep(&def, &options, &|_| {}).unwrap();
     let c = report.summary.counts;
-    assert_eq!(c.cells, 270_030);
+    assert_eq!(c.work.cells, 270_030);
     assert_eq!(c.work.uncertified_cells, 0);
     assert_eq!(c.work.missing_thermal_roots, 0);
     assert_eq!(c.roots, 2 * 270_030);

@@ -15,7 +15,14 @@ fn sweep(text: &str) -> SweepDefinition {
 }
 
 fn options(dir: &Path, threads: usize) -> RunOptions {
-    RunOptions { out_dir: dir.to_owned(), resume: false, threads, max_cells: 1_000_000, force: false }
+    RunOptions {
+        out_dir: dir.to_owned(),
+        resume: false,
+        restart: false,
+        threads,
+        max_cells: 1_000_000,
+        force: false,
+    }
 }
 
 fn read(dir: &Path, name: &str) -> String {
@@ -49,7 +56,10 @@ fn rows_agree_with_single_point_solves_and_threads_do_not_change_bytes() {
     // Every row against an independent cold solve at that point.
     let csv = read(one.path(), "roots.csv");
     let mut lines = csv.lines();
-    assert_eq!(lines.next().unwrap(), "speed_hz,hot_spots,branch,sigma,im,growth_per_s,frequency_hz,certified");
+    assert_eq!(
+        lines.next().unwrap(),
+        "speed_hz,hot_spots,branch,sigma,im,growth_per_s,frequency_hz,certified"
+    );
     let mut rows = 0;
     for line in lines {
         let f: Vec<&str> = line.split(',').collect();
@@ -94,11 +104,17 @@ fn resumed_run_writes_the_same_files() {
     assert_eq!(stable_summary(full.path()), stable_summary(resumed.path()));
 
     // A checkpoint of another sweep is ignored, not trusted.
-    let other = sweep(r#"{"speed_hz": {"from": 38.0, "to": 45.0, "step": 0.05}, "hot_spots": {"from": 9, "to": 11},
-        "rates": {"mode": "fixed", "beta": 0.99}}"#);
+    let other = sweep(
+        r#"{"speed_hz": {"from": 38.0, "to": 45.0, "step": 0.05}, "hot_spots": {"from": 9, "to": 11},
+        "rates": {"mode": "fixed", "beta": 0.99}}"#,
+    );
     let stale = tempfile::tempdir().unwrap();
-    save_checkpoint(stale.path(), &other.fingerprint(), &compute_unit(&other, &resolve_rates(&other).unwrap(), 0))
-        .unwrap();
+    save_checkpoint(
+        stale.path(),
+        &other.fingerprint(),
+        &compute_unit(&other, &resolve_rates(&other).unwrap(), 0),
+    )
+    .unwrap();
     let mut opts = options(stale.path(), 2);
     opts.resume = true;
     let report = run_sweep(&def, &opts, &|_| {}).unwrap();
@@ -133,7 +149,9 @@ fn check_edges_and_peaks(def: &SweepDefinition, dir: &Path, rates: ThermalRates)
         for peak in &band.peaks {
             let g = |f: f64| sigma_at(def, rates, band.hot_spots, branch, f) * std::f64::consts::TAU * f;
             assert!((g(peak.speed_hz) - peak.growth_per_s).abs() < 1e-9);
-            assert!(g(peak.speed_hz - 1e-3) < peak.growth_per_s && g(peak.speed_hz + 1e-3) < peak.growth_per_s);
+            assert!(
+                g(peak.speed_hz - 1e-3) < peak.growth_per_s && g(peak.speed_hz + 1e-3) < peak.growth_per_s
+            );
         }
     }
     edges
@@ -166,9 +184,17 @@ fn asymmetric_pads_and_rates_off_one() {
     // The rows honour the rates: compare one row with a direct solve.
     let csv = read(dir.path(), "roots.csv");
     let row: Vec<&str> = csv.lines().nth(1).unwrap().split(',').collect();
-    let s = sigma_at(&def, rates, row[1].parse().unwrap(), Branch::from_name(row[2]).unwrap(), row[0].parse().unwrap());
+    let s = sigma_at(
+        &def,
+        rates,
+        row[1].parse().unwrap(),
+        Branch::from_name(row[2]).unwrap(),
+        row[0].parse().unwrap(),
+    );
     assert!((s - row[3].parse::<f64>().unwrap()).abs() < 1e-9);
-    assert!((s - sigma_at(&def, ThermalRates::UNIT, 9, Branch::from_name(row[2]).unwrap(), 36.0)).abs() > 1e-7);
+    assert!(
+        (s - sigma_at(&def, ThermalRates::UNIT, 9, Branch::from_name(row[2]).unwrap(), 36.0)).abs() > 1e-7
+    );
 }
 
 #[test]
@@ -180,7 +206,9 @@ fn too_many_cells_is_refused_unless_forced() {
     let err = run_sweep(&def, &opts, &|_| {}).unwrap_err();
     assert!(err.to_string().contains("--force"), "{err}");
     assert!(!dir.path().join("roots.csv").exists());
-    let huge = sweep(r#"{"speed_hz": {"from": 1, "to": 1000000, "step": 0.001}, "hot_spots": {"from": 1, "to": 1000}}"#);
+    let huge = sweep(
+        r#"{"speed_hz": {"from": 1, "to": 1000000, "step": 0.001}, "hot_spots": {"from": 1, "to": 1000}}"#,
+    );
     let mut opts = options(dir.path(), 1);
     opts.max_cells = u64::MAX;
     let err = judder_sweep::check_size(&huge, &opts).unwrap_err();
@@ -208,7 +236,8 @@ fn thermal_rates_mode_uses_the_section_2_model() {
     }
     // The roots are those of A(s) with these rates.
     let roots = read(dir.path(), "roots.csv");
-    let row: Vec<&str> = roots.lines().find(|l| l.starts_with("41.39,10,anti-phase")).unwrap().split(',').collect();
+    let row: Vec<&str> =
+        roots.lines().find(|l| l.starts_with("41.39,10,anti-phase")).unwrap().split(',').collect();
     let rates = ThermalRates { alpha: rows[1][1], beta: rows[1][2] };
     let want = sigma_at(&def, rates, 10, Branch::AntiPhase, 41.39);
     assert!((want - row[3].parse::<f64>().unwrap()).abs() < 1e-9);

@@ -1,8 +1,14 @@
 //! One module per subcommand: its clap arguments and its `run`.
 
+pub mod bands;
 pub mod modes;
 pub mod params;
+pub mod plot;
+pub mod report;
 pub mod roots;
+pub mod simulate;
+pub mod sweep;
+pub mod thermal;
 
 use std::path::PathBuf;
 

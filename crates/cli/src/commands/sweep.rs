@@ -38,8 +38,12 @@ pub struct Args {
     #[arg(long, value_name = "N", default_value_t = 0, hide_default_value = true)]
     threads: usize,
     /// Continue an interrupted sweep from its checkpoints in DIR/.partial.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "restart")]
     resume: bool,
+    /// Discard the checkpoints of an interrupted sweep in DIR/.partial and
+    /// start over (without --resume or --restart such a directory is refused).
+    #[arg(long)]
+    restart: bool,
     /// Refuse grids of more cells than this (speeds × hot-spot numbers).
     #[arg(long, value_name = "CELLS", default_value_t = DEFAULT_MAX_CELLS)]
     max_cells: u64,
@@ -52,6 +56,9 @@ pub struct Args {
     /// Print the summary as JSON on stdout when done.
     #[arg(long)]
     json: bool,
+    /// Draw every chart into DIR/charts/ when done (as `judder plot DIR`).
+    #[arg(long)]
+    plot: bool,
 }
 
 pub fn run(args: &Args) -> Result<(), Failure> {
@@ -63,6 +70,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     let options = RunOptions {
         out_dir: out_dir.clone(),
         resume: args.resume,
+        restart: args.restart,
         threads: args.threads,
         max_cells: args.max_cells,
         force: args.force,
@@ -90,6 +98,9 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         other => Failure::Input(other.into()),
     })?;
     bar.finish_and_clear();
+    if args.plot {
+        super::plot::after_sweep(&out_dir, !args.quiet && !args.json)?;
+    }
 
     if args.json {
         return super::print_json(&report.summary);
@@ -104,16 +115,16 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         def.name,
         s.sweep.speeds,
         s.sweep.hot_spot_numbers,
-        c.cells,
+        c.work.cells,
         s.run.wall_time_s,
         s.run.threads,
         if s.run.threads == 1 { "" } else { "s" },
-        1e6 * s.run.wall_time_s * s.run.threads as f64 / c.cells.max(1) as f64,
+        1e6 * s.run.wall_time_s * s.run.threads as f64 / c.work.cells.max(1) as f64,
     );
     println!(
         "certified: {} of {} cells; {} thermal roots written; {} missing from the σ region; {} branch discontinuities",
-        c.cells - c.work.uncertified_cells,
-        c.cells,
+        c.work.cells - c.work.uncertified_cells,
+        c.work.cells,
         c.roots,
         c.work.missing_thermal_roots,
         c.bands.branch_discontinuities

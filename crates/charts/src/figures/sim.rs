@@ -1,0 +1,336 @@
+//! The charts of a simulation: Figs. 7–10.
+
+use std::f64::consts::PI;
+
+use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
+use plotters::prelude::*;
+
+use super::common::{
+    Axes, Line, colour_bar, dash, extent, legend, length_unit, line_chart, nice_end, padded, power_of_ten,
+    tick,
+};
+use crate::figure::DrawResult;
+use crate::layout::thin;
+use crate::style::{GRID, INK, PAIR, Theme, sequential_colour};
+use crate::{SimData, WaveformRow};
+
+/// The largest |x1| of each revolution, at the time it occurs: the envelope
+/// of the waveform.
+fn envelope(rows: &[WaveformRow], speed_hz: f64) -> Vec<(f64, f64)> {
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    let mut current: Option<(i64, f64, f64)> = None;
+    for r in rows {
+        let revolution = (r.t_s * speed_hz).floor() as i64;
+        let a = r.x1_m.abs();
+        match current {
+            Some((k, _, m)) if k == revolution => {
+                if a > m {
+                    current = Some((k, r.t_s, a));
+                }
+            }
+            _ => {
+                if let Some((_, t, m)) = current {
+                    out.push((t, m));
+                }
+                current = Some((revolution, r.t_s, a));
+            }
+        }
+    }
+    if let Some((_, t, m)) = current {
+        out.push((t, m));
+    }
+    out
+}
+
+/// Fig. 7: x1(t) with its envelope, and the envelope on a log axis with the
+/// fitted growth.
+pub(crate) fn waveform<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    data: &SimData,
+) -> DrawResult {
+    let (_, height) = root.dim_in_pixel();
+    let theme = Theme::for_width(root.dim_in_pixel().0);
+    root.fill(&WHITE)?;
+    let area = root.titled(title, theme.title())?;
+    let (top, bottom) = area.split_vertically((f64::from(height) * 0.47) as i32);
+    let s = &data.summary;
+    let rows = &data.waveform;
+    let env = envelope(rows, s.speed_hz);
+    let peak = env.iter().map(|p| p.1).fold(0.0, f64::max);
+    let (factor, unit) = length_unit(peak);
+    let t = (rows[0].t_s, nice_end(rows[rows.len() - 1].t_s));
+    let lines = [
+        Line {
+            label: "x1".into(),
+            points: rows.iter().map(|r| (r.t_s, factor * r.x1_m)).collect(),
+            colour: PAIR[0],
+            dashed: false,
+        },
+        Line {
+            label: "envelope ±max|x1| per revolution".into(),
+            points: env.iter().map(|&(t, m)| (t, factor * m)).collect(),
+            colour: INK,
+            dashed: false,
+        },
+        Line {
+            label: String::new(),
+            points: env.iter().map(|&(t, m)| (t, -factor * m)).collect(),
+            colour: INK,
+            dashed: false,
+        },
+    ];
+    let y_desc = format!("x1 ({unit})");
+    let axes = Axes {
+        x_desc: "time t (s)",
+        y_desc: &y_desc,
+        x: padded(t, 0.0, 0.0),
+        y: padded((-factor * peak, factor * peak), 0.05, 0.05),
+    };
+    let mut chart = line_chart(&top, theme, None, &axes, &lines)?;
+    legend(&mut chart, theme, SeriesLabelPosition::UpperLeft)?;
+
+    // The envelope on a log axis, and the fitted exponential over the fit
+    // window: ln|x1| = c + σω t, c the mean of ln|x1| − σω t there.
+    let positive: Vec<(f64, f64)> = env.iter().copied().filter(|p| p.1 > 0.0).collect();
+    let (lo, hi) = extent(positive.iter().map(|p| p.1)).unwrap_or((1e-12, 1e-9));
+    let mut chart = ChartBuilder::on(&bottom)
+        .margin(theme.ipx(12.0))
+        .x_label_area_size(theme.ipx(56.0))
+        .y_label_area_size(theme.ipx(84.0))
+        .build_cartesian_2d(padded(t, 0.0, 0.0), (lo / 2.0..hi * 2.0).log_scale())?;
+    chart
+        .configure_mesh()
+        .x_desc("time t (s)")
+        .y_desc("max|x1| per revolution (m)")
+        .x_label_formatter(&tick)
+        .y_label_formatter(&power_of_ten)
+        .label_style(theme.tick())
+        .axis_desc_style(theme.axis())
+        .bold_line_style(GRID)
+        .light_line_style(TRANSPARENT)
+        .axis_style(INK)
+        .draw()?;
+    let envelope_style = INK.stroke_width(theme.upx(2.0));
+    let thinned = thin(&positive, |x| chart.backend_coord(&(x, 1.0)).0);
+    chart
+        .draw_series(LineSeries::new(thinned, envelope_style))?
+        .label("envelope")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 26, y)], envelope_style));
+    let window: Vec<&(f64, f64)> =
+        positive.iter().filter(|p| p.0 >= s.growth_fit.start_s && p.0 <= s.growth_fit.end_s).collect();
+    if !window.is_empty() {
+        let g = s.growth_per_s;
+        let c = window.iter().map(|p| p.1.ln() - g * p.0).sum::<f64>() / window.len() as f64;
+        let (a, b) = (s.growth_fit.start_s, s.growth_fit.end_s);
+        let fit_style = PAIR[1].stroke_width(theme.upx(2.5));
+        let (dash_len, gap) = dash(theme);
+        chart
+            .draw_series(DashedLineSeries::new(
+                [(a, (c + g * a).exp()), (b, (c + g * b).exp())],
+                dash_len,
+                gap,
+                fit_style,
+            ))?
+            .label(format!("fit: σω = {g:.4} 1/s (linear analysis {:.4} 1/s)", s.linear.growth_per_s))
+            .legend(move |(x, y)| DashedPathElement::new(vec![(x, y), (x + 26, y)], 6, 4, fit_style));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerRight)
+        .margin(theme.ipx(10.0))
+        .legend_area_size(theme.ipx(34.0))
+        .background_style(WHITE.mix(0.92))
+        .border_style(GRID)
+        .label_font(theme.note())
+        .draw()?;
+    Ok(())
+}
+
+/// Fig. 8: the amplitude spectrum of x1 up to 2.5 × its peak, and around
+/// the peak.
+pub(crate) fn spectrum<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    data: &SimData,
+) -> DrawResult {
+    let (width, _) = root.dim_in_pixel();
+    let theme = Theme::for_width(width);
+    root.fill(&WHITE)?;
+    let area = root.titled(title, theme.title())?;
+    let (left, right) = area.split_horizontally((f64::from(width) * 0.62) as i32);
+    let s = &data.summary;
+    let top_hz = data.spectrum[data.spectrum.len() - 1].frequency_hz;
+    let x_max =
+        ((2.5 * s.peak_frequency_hz.max(s.linear.frequency_hz) / 100.0).ceil() * 100.0).min(top_hz).max(1.0);
+    let peak =
+        data.spectrum.iter().filter(|r| r.frequency_hz <= x_max).map(|r| r.amplitude).fold(0.0, f64::max);
+    let (factor, unit) = length_unit(peak);
+    let y_desc = format!("amplitude of x1 ({unit})");
+    let y_top = (factor * peak * 1.15).max(f64::MIN_POSITIVE);
+    let f_peak = s.peak_frequency_hz;
+    let f_lin = s.linear.frequency_hz;
+    // The zoom: ±2 % of the peak frequency, at least ±2 Hz.
+    let half = (0.02 * f_peak).max(2.0);
+    for (panel, (lo, hi), zoomed) in
+        [(&left, (0.0, x_max), false), (&right, (f_peak - half, f_peak + half), true)]
+    {
+        let points: Vec<(f64, f64)> = data
+            .spectrum
+            .iter()
+            .filter(|r| r.frequency_hz >= lo && r.frequency_hz <= hi)
+            .map(|r| (r.frequency_hz, factor * r.amplitude))
+            .collect();
+        let axes = Axes {
+            x_desc: "frequency (Hz)",
+            y_desc: if zoomed { "" } else { &y_desc },
+            x: lo..hi,
+            y: 0.0..y_top,
+        };
+        let caption = zoomed.then(|| (format!("around the peak, ±{half:.1} Hz"), theme.note()));
+        let mut chart =
+            line_chart(panel, theme, caption.as_ref().map(|(t, s)| (t.as_str(), s.clone())), &axes, &[])?;
+        let (dash_len, gap) = dash(theme);
+        let linear_style = PAIR[1].stroke_width(theme.upx(2.0));
+        chart
+            .draw_series(DashedLineSeries::new([(f_lin, 0.0), (f_lin, y_top)], dash_len, gap, linear_style))?
+            .label(format!("linear analysis {f_lin:.1} Hz"))
+            .legend(move |(x, y)| DashedPathElement::new(vec![(x, y), (x + 26, y)], 6, 4, linear_style));
+        let line = Line { label: "simulation".into(), points, colour: PAIR[0], dashed: false };
+        super::common::draw_line(&mut chart, &line, theme)?;
+        if let Some(&(f, a)) = line.points.iter().max_by(|a, b| a.1.total_cmp(&b.1)) {
+            chart.draw_series([Circle::new((f, a), theme.ipx(5.0), PAIR[0].filled())])?;
+            let (x, y) = chart.backend_coord(&(f, a));
+            let text = format!("peak {f_peak:.1} Hz");
+            root.draw_text(&text, &theme.note(), (x + theme.ipx(10.0), y - theme.ipx(6.0)))?;
+        }
+        if !zoomed {
+            legend(&mut chart, theme, SeriesLabelPosition::UpperRight)?;
+        }
+    }
+    Ok(())
+}
+
+/// Fig. 9: u_i and u_o over the last revolution.
+pub(crate) fn expansion<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    data: &SimData,
+) -> DrawResult {
+    let theme = Theme::for_width(root.dim_in_pixel().0);
+    root.fill(&WHITE)?;
+    let rows = &data.profile;
+    let (lo, hi) = extent(rows.iter().flat_map(|r| [r.u_i_m, r.u_o_m])).unwrap_or((-1.0, 1.0));
+    let (factor, unit) = length_unit(lo.abs().max(hi.abs()));
+    let lines = [
+        Line {
+            label: "inner face u_i".into(),
+            points: rows.iter().map(|r| (r.angle_deg, factor * r.u_i_m)).collect(),
+            colour: PAIR[0],
+            dashed: false,
+        },
+        Line {
+            label: "outer face u_o".into(),
+            points: rows.iter().map(|r| (r.angle_deg, factor * r.u_o_m)).collect(),
+            colour: PAIR[1],
+            dashed: true,
+        },
+    ];
+    let y_desc = format!("expansion after the pads ({unit})");
+    let axes = Axes {
+        x_desc: "disc angle (°)",
+        y_desc: &y_desc,
+        x: 0.0..360.0,
+        y: padded((factor * lo, factor * hi), 0.05, 0.25),
+    };
+    let mut chart = line_chart(root, theme, Some((title, theme.title())), &axes, &lines)?;
+    legend(&mut chart, theme, SeriesLabelPosition::UpperRight)
+}
+
+/// Fig. 10: face temperatures around the disc, unrolled and on the disc.
+pub(crate) fn hot_spots<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    data: &SimData,
+) -> DrawResult {
+    let (width, _) = root.dim_in_pixel();
+    let theme = Theme::for_width(width);
+    root.fill(&WHITE)?;
+    let area = root.titled(title, theme.title())?;
+    let (left, right) = area.split_horizontally((f64::from(width) * 0.55) as i32);
+    let rows = &data.hot_spots;
+    let (lo, hi) = extent(rows.iter().flat_map(|r| [r.inner_k, r.outer_k])).unwrap_or((0.0, 1.0));
+    let lines = [
+        Line {
+            label: "inner face".into(),
+            points: rows.iter().map(|r| (r.angle_deg, r.inner_k)).collect(),
+            colour: PAIR[0],
+            dashed: false,
+        },
+        Line {
+            label: "outer face".into(),
+            points: rows.iter().map(|r| (r.angle_deg, r.outer_k)).collect(),
+            colour: PAIR[1],
+            dashed: true,
+        },
+    ];
+    let axes = Axes {
+        x_desc: "disc angle (°)",
+        y_desc: "surface temperature (K)",
+        x: 0.0..360.0,
+        y: padded((lo, hi), 0.05, 0.25),
+    };
+    let mut chart = line_chart(&left, theme, None, &axes, &lines)?;
+    legend(&mut chart, theme, SeriesLabelPosition::UpperRight)?;
+
+    // The disc seen from the side: the inner face on the outer ring, the
+    // outer face on the inner ring; 0° at the top, angles clockwise.
+    let (right_w, right_h) = right.dim_in_pixel();
+    let (disc, bar) = right.split_horizontally(right_w as i32 - theme.ipx(100.0));
+    let (disc_w, _) = disc.dim_in_pixel();
+    let radius = (f64::from(disc_w.min(right_h)) / 2.0 - theme.px(40.0)).max(10.0);
+    let centre = (f64::from(disc_w) / 2.0, f64::from(right_h) / 2.0 - theme.px(10.0));
+    let colour = |t: f64| sequential_colour(if hi > lo { (t - lo) / (hi - lo) } else { 0.5 });
+    let sectors = rows.len().min(360);
+    let point = |angle_deg: f64, r: f64| {
+        let a = angle_deg * PI / 180.0;
+        ((centre.0 + r * a.sin()).round() as i32, (centre.1 - r * a.cos()).round() as i32)
+    };
+    let rings = [(0.72, 1.0, true), (0.42, 0.70, false)];
+    for (r0, r1, inner_face) in rings {
+        for k in 0..sectors {
+            let a0 = 360.0 * k as f64 / sectors as f64;
+            let a1 = 360.0 * (k + 1) as f64 / sectors as f64;
+            let t = rows
+                .iter()
+                .filter(|r| r.angle_deg >= a0 && r.angle_deg < a1)
+                .map(|r| if inner_face { r.inner_k } else { r.outer_k })
+                .fold(f64::NEG_INFINITY, f64::max);
+            if !t.is_finite() {
+                continue;
+            }
+            let corners = vec![
+                point(a0, r0 * radius),
+                point(a0, r1 * radius),
+                point(a1, r1 * radius),
+                point(a1, r0 * radius),
+            ];
+            disc.draw(&Polygon::new(corners, colour(t).filled()))?;
+        }
+    }
+    let note = theme.note();
+    let centred = note.pos(plotters::style::text_anchor::Pos::new(
+        plotters::style::text_anchor::HPos::Center,
+        plotters::style::text_anchor::VPos::Center,
+    ));
+    for angle in [0.0, 90.0, 180.0, 270.0] {
+        disc.draw_text(&format!("{angle:.0}°"), &centred, point(angle, radius + theme.px(18.0)))?;
+    }
+    let below = (centre.1 + radius + theme.px(44.0)) as i32;
+    disc.draw_text("outer ring: inner face", &centred, (centre.0 as i32, below))?;
+    disc.draw_text("inner ring: outer face", &centred, (centre.0 as i32, below + theme.ipx(20.0)))?;
+    let (_, bar_h) = bar.dim_in_pixel();
+    let (bar, _) = bar.split_vertically(bar_h as i32 - theme.ipx(40.0));
+    colour_bar(&bar, theme, "T (K)", (lo, hi), 48, colour)
+}

@@ -1,0 +1,221 @@
+//! Every chart renders as well-formed SVG and as a PNG of its size, draws
+//! what it says, and is deterministic.
+
+mod common;
+
+use judder_charts::{
+    Branches, ChartError, Figure, Format, PlotOptions, Results, Size, figures, hot_spot_colour,
+    plot_directory,
+};
+
+use common::{SMALL_SWEEP, png_size, sim_into, sweep_into, thermal_into};
+
+/// A directory with a small sweep, a thermal run and a simulation.
+fn everything() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    sweep_into(dir.path(), SMALL_SWEEP);
+    thermal_into(dir.path());
+    sim_into(dir.path());
+    dir
+}
+
+fn svg_of(figure: &Figure) -> String {
+    String::from_utf8(figure.render(Format::Svg).unwrap()).unwrap()
+}
+
+#[test]
+fn every_chart_is_well_formed_svg_and_a_png_of_its_size() {
+    let dir = everything();
+    let results = Results::load(dir.path()).unwrap();
+    let figures = figures(&results, &PlotOptions::default());
+    let names: Vec<&str> = figures.iter().map(Figure::name).collect();
+    assert_eq!(
+        names,
+        [
+            "fig6-growth",
+            "stability-map",
+            "stability-map-anti-phase",
+            "campbell",
+            "fig2-surface-temperature",
+            "fig3-mean-temperature",
+            "fig4-thickness",
+            "thermal-rates",
+            "fig7-waveform",
+            "fig8-spectrum",
+            "fig9-expansion",
+            "fig10-hot-spots",
+        ]
+    );
+    for figure in &figures {
+        assert_eq!(figure.size(), Size::REPORT);
+        let svg = svg_of(figure);
+        let doc = roxmltree::Document::parse(&svg).unwrap_or_else(|e| panic!("{}: {e}", figure.name()));
+        let root = doc.root_element();
+        assert_eq!(root.tag_name().name(), "svg");
+        assert_eq!(root.attribute("width"), Some("1000"), "{}", figure.name());
+        assert_eq!(root.attribute("height"), Some("640"));
+        // Something drawn besides the background, and the title as text.
+        assert!(
+            root.descendants().filter(|n| n.has_tag_name("polyline") || n.has_tag_name("polygon")).count()
+                > 0
+        );
+        let texts: String =
+            root.descendants().filter(|n| n.has_tag_name("text")).filter_map(|n| n.text()).collect();
+        assert!(texts.contains(figure.title()), "{}: title missing", figure.name());
+        assert!(!figure.caption().is_empty());
+
+        let png = figure.render(Format::Png).unwrap();
+        assert_eq!(png_size(&png), (1000, 640), "{}", figure.name());
+        let small = Figure::with_size(figures_of(&results, figure.name()), Size { width: 640, height: 400 });
+        assert_eq!(png_size(&small.render(Format::Png).unwrap()), (640, 400));
+    }
+}
+
+fn figures_of<'a>(results: &'a Results, name: &str) -> Figure<'a> {
+    figures(results, &PlotOptions::default()).into_iter().find(|f| f.name() == name).unwrap()
+}
+
+/// The polylines of an SVG, as (stroke colour, stroke width, points).
+fn polylines(svg: &str) -> Vec<(String, String, usize)> {
+    let doc = roxmltree::Document::parse(svg).unwrap();
+    doc.descendants()
+        .filter(|n| n.has_tag_name("polyline"))
+        .map(|n| {
+            let points = n.attribute("points").unwrap_or("").split_whitespace().count();
+            (
+                n.attribute("stroke").unwrap_or("").to_uppercase(),
+                n.attribute("stroke-width").unwrap_or("").to_owned(),
+                points,
+            )
+        })
+        .collect()
+}
+
+fn hex(n: u32, range: (u32, u32)) -> String {
+    let c = hot_spot_colour(n, range);
+    format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2)
+}
+
+#[test]
+fn fig6_draws_one_curve_per_hot_spot_number() {
+    let dir = tempfile::tempdir().unwrap();
+    sweep_into(dir.path(), SMALL_SWEEP);
+    let results = Results::load(dir.path()).unwrap();
+    let range = results.sweep.as_ref().unwrap().hot_spot_range();
+    assert_eq!(range, (9, 11));
+    let options = PlotOptions { branches: Branches::AntiPhase, ..PlotOptions::default() };
+    let svg = svg_of(&figures(&results, &options)[0]);
+    let lines = polylines(&svg);
+    for n in 9..=11 {
+        let curves: Vec<usize> = lines.iter().filter(|(c, ..)| *c == hex(n, range)).map(|l| l.2).collect();
+        // One polyline through all 101 speeds of the grid.
+        assert_eq!(curves, [101], "n = {n}: polylines in its colour");
+    }
+    // Both branches: the in-phase curves are dashed, many short polylines
+    // of the same colour next to the one solid anti-phase curve.
+    let svg = svg_of(&figures(&results, &PlotOptions::default())[0]);
+    let lines = polylines(&svg);
+    for n in 9..=11 {
+        let solid = lines.iter().filter(|(c, _, points)| *c == hex(n, range) && *points == 101).count();
+        let dashes = lines.iter().filter(|(c, _, points)| *c == hex(n, range) && *points < 10).count();
+        assert_eq!(solid, 1, "n = {n}");
+        assert!(dashes > 10, "n = {n}: {dashes} dashes");
+    }
+    // The n = 10 peak at 41.39 Hz is labelled with its judder frequency.
+    assert!(svg.contains("n=10 · 414.1 Hz"), "peak label");
+}
+
+#[test]
+fn the_stability_map_draws_the_zero_contour_of_the_anti_phase_roots() {
+    let dir = tempfile::tempdir().unwrap();
+    sweep_into(dir.path(), SMALL_SWEEP);
+    let results = Results::load(dir.path()).unwrap();
+    let map = figures_of(&results, "stability-map-anti-phase");
+    let svg = svg_of(&map);
+    // Over 39–44 Hz the anti-phase n = 9 root is stable (its band starts at
+    // 44.36 Hz), n = 10 becomes unstable at 39.93 Hz and n = 11 is unstable
+    // throughout: the σ = 0 boundary is drawn, black, 2 px.
+    let contour = polylines(&svg).iter().filter(|(c, w, _)| c == "#202020" && w == "2").count();
+    assert!(contour > 0, "no σ = 0 boundary");
+    assert!(svg.contains(">\nσ = 0\n<"), "no legend for the boundary");
+}
+
+#[test]
+fn charts_are_deterministic() {
+    let dir = everything();
+    let a = Results::load(dir.path()).unwrap();
+    let b = Results::load(dir.path()).unwrap();
+    for (fa, fb) in
+        figures(&a, &PlotOptions::default()).iter().zip(figures(&b, &PlotOptions::default()).iter())
+    {
+        assert_eq!(fa.render(Format::Svg).unwrap(), fb.render(Format::Svg).unwrap(), "{}", fa.name());
+        assert_eq!(fa.render(Format::Png).unwrap(), fb.render(Format::Png).unwrap(), "{}", fa.name());
+    }
+}
+
+#[test]
+fn plot_directory_writes_every_chart_in_each_format() {
+    let dir = everything();
+    let options = PlotOptions { formats: vec![Format::Png], ..PlotOptions::default() };
+    let outcome = plot_directory(dir.path(), &options).unwrap();
+    assert_eq!(outcome.charts_dir, dir.path().join("charts"));
+    assert_eq!(outcome.written.len(), 12);
+    assert!(outcome.written.iter().all(|p| p.extension().unwrap() == "png" && p.exists()));
+    let first = std::fs::read(&outcome.written[0]).unwrap();
+    let again = plot_directory(dir.path(), &PlotOptions::default()).unwrap();
+    assert_eq!(again.written.len(), 24);
+    assert_eq!(std::fs::read(dir.path().join("charts/fig6-growth.png")).unwrap(), first);
+    let leftovers = std::fs::read_dir(&outcome.charts_dir)
+        .unwrap()
+        .filter(|e| e.as_ref().unwrap().file_name().to_string_lossy().starts_with('.'));
+    assert_eq!(leftovers.count(), 0, "temporary files left behind");
+}
+
+#[test]
+fn missing_and_malformed_results_are_input_errors_naming_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let err = Results::load(dir.path()).unwrap_err();
+    assert!(matches!(err, ChartError::NoResults { .. }) && err.is_input(), "{err}");
+    assert!(err.to_string().contains(&dir.path().display().to_string()));
+
+    let err = Results::load(&dir.path().join("nowhere")).unwrap_err();
+    assert!(matches!(err, ChartError::Read { .. }) && err.is_input(), "{err}");
+
+    sweep_into(dir.path(), SMALL_SWEEP);
+    let roots = dir.path().join("roots.csv");
+    let text = std::fs::read_to_string(&roots).unwrap();
+    std::fs::write(&roots, text.replacen("anti-phase", "sideways", 1)).unwrap();
+    let err = Results::load(dir.path()).unwrap_err();
+    let message = err.to_string();
+    assert!(err.is_input() && message.contains("roots.csv") && message.contains("line 2"), "{message}");
+    std::fs::write(&roots, text.replace(",in-phase,", ",in-phase,x")).unwrap();
+    assert!(Results::load(dir.path()).unwrap_err().to_string().contains("is not a finite number"));
+    std::fs::write(&roots, &text).unwrap();
+
+    let summary = dir.path().join("summary.json");
+    std::fs::write(&summary, "{\"schema_version\": 1").unwrap();
+    let err = Results::load(dir.path()).unwrap_err();
+    assert!(err.is_input() && err.to_string().contains("summary.json"), "{err}");
+    std::fs::remove_file(&summary).unwrap();
+    let err = Results::load(dir.path()).unwrap_err();
+    assert!(matches!(err, ChartError::Missing { .. }) && err.to_string().contains("summary.json"), "{err}");
+
+    std::fs::remove_file(&roots).unwrap();
+    let err = Results::load(dir.path()).unwrap_err();
+    assert!(matches!(err, ChartError::Missing { .. }) && err.to_string().contains("roots.csv"), "{err}");
+}
+
+#[test]
+fn malformed_thermal_and_simulation_files_are_named() {
+    let dir = tempfile::tempdir().unwrap();
+    thermal_into(dir.path());
+    std::fs::write(dir.path().join("thermal.csv"), "t_s,mean_k\n0,293\n").unwrap();
+    let err = Results::load(dir.path()).unwrap_err();
+    assert!(err.to_string().contains("thermal.csv") && err.to_string().contains("surface_inner_k"), "{err}");
+
+    let dir = tempfile::tempdir().unwrap();
+    sim_into(dir.path());
+    std::fs::remove_file(dir.path().join("hotspots.csv")).unwrap();
+    let err = Results::load(dir.path()).unwrap_err();
+    assert!(matches!(err, ChartError::Missing { .. }) && err.to_string().contains("hotspots.csv"), "{err}");
+}

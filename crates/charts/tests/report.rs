@@ -1,0 +1,80 @@
+//! The HTML report: self-contained, every row of bands.json, changed
+//! parameters highlighted.
+
+mod common;
+
+use std::time::{Duration, SystemTime};
+
+use judder_charts::{ImageFormat, PlotOptions, ReportOptions, Results, render_report, write_report};
+
+use common::{SMALL_SWEEP, sim_into, sweep_into};
+
+fn options(images: ImageFormat) -> ReportOptions {
+    ReportOptions { plot: PlotOptions::default(), images, program: "judder test".into() }
+}
+
+const NOW: Duration = Duration::from_secs(1_765_624_264);
+
+#[test]
+fn the_report_has_every_band_row_and_no_external_reference() {
+    let dir = tempfile::tempdir().unwrap();
+    sweep_into(dir.path(), SMALL_SWEEP);
+    sim_into(dir.path());
+    let results = Results::load(dir.path()).unwrap();
+    let html = render_report(&results, &options(ImageFormat::Png), SystemTime::UNIX_EPOCH + NOW).unwrap();
+    let bands = &results.sweep.as_ref().unwrap().bands.bands;
+    assert_eq!(bands.len(), 6);
+    assert_eq!(html.matches("<tr class=\"band").count(), bands.len());
+    for band in bands {
+        let marker = format!("data-hot-spots=\"{}\" data-branch=\"{}\"", band.hot_spots, band.branch);
+        let start = html.find(&marker).unwrap_or_else(|| panic!("no row for {marker}"));
+        let row = &html[start..start + html[start..].find("</tr>").unwrap()];
+        let peak = band.peak.unwrap();
+        assert!(
+            row.contains(&format!("{:.4}", peak.growth_per_s))
+                && row.contains(&format!("{:.4}", peak.speed_hz)),
+            "{row}"
+        );
+        for interval in &band.unstable {
+            if let Some(edge) = interval.to_hz {
+                assert!(row.contains(&format!("{edge:.4}")), "{row}");
+            }
+        }
+    }
+    // Provenance.
+    let summary = &results.sweep.as_ref().unwrap().summary;
+    assert!(html.contains(&summary.sweep.file_sha256));
+    assert!(html.contains("judder test on 2025-12-13 11:11:04 UTC"));
+    assert!(html.contains(&format!("{:.2} s on 1 thread", summary.run.wall_time_s)));
+    // Every chart inline, nothing fetched.
+    assert_eq!(html.matches("<img ").count(), 12 - 4);
+    assert_eq!(html.matches("src=\"").count(), html.matches("src=\"data:image/png;base64,").count());
+    for external in ["http://", "https://", "<link", "<script", "href="] {
+        assert!(!html.contains(external), "{external}");
+    }
+    // The simulation against the linear analysis.
+    assert!(html.contains("1.694067"));
+    // Every value is the paper's.
+    assert!(!html.contains("class=\"changed\""));
+}
+
+#[test]
+fn changed_parameters_are_highlighted() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = r#"{"name": "soft", "params": {"mechanical": {"ki": 5e6}}, "speed_hz": {"from": 40, "to": 42, "step": 0.5}, "hot_spots": {"from": 10, "to": 10}}"#;
+    sweep_into(dir.path(), sweep);
+    let path = write_report(dir.path(), &options(ImageFormat::Svg)).unwrap();
+    assert_eq!(path, dir.path().join("report.html"));
+    let html = std::fs::read_to_string(path).unwrap();
+    let changed: Vec<&str> =
+        html.match_indices("<tr class=\"changed\">").map(|(i, _)| &html[i..i + 120]).collect();
+    assert_eq!(changed.len(), 1, "{changed:?}");
+    assert!(changed[0].contains("<td>ki</td>"), "{}", changed[0]);
+    assert!(html.contains("1 value differs from the paper's (highlighted)."));
+    // Inline SVG charts, each well-formed.
+    let svgs: Vec<&str> = html.split("<svg ").skip(1).map(|s| &s[..s.find("</svg>").unwrap()]).collect();
+    assert_eq!(svgs.len(), 4);
+    for svg in svgs {
+        roxmltree::Document::parse(&format!("<svg {svg}</svg>")).unwrap();
+    }
+}

@@ -1,0 +1,461 @@
+//! `judder simulate`: time-domain simulation at one speed (Section 3.4,
+//! Figs. 7–10), compared with the linear analysis.
+
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use judder_io::{atomic_write_with, fmt_f64};
+use judder_model::{Params, ThermalRates};
+use judder_sim::{
+    Analysis, AnalysisOptions, DEFAULT_DTV_M, DEFAULT_DURATION_S, DEFAULT_INITIAL_X1_M, HotSpotMap,
+    InitialState, Plan, Run, SimConfig, SimError,
+};
+use serde::Serialize;
+
+use super::{ParamsArg, print_json};
+use crate::failure::{Failure, InputContext};
+use crate::table::Table;
+
+/// Integrate the delay equations in time at one speed and compare with the
+/// linear analysis (Section 3.4, Figs. 7–10).
+///
+/// Runge–Kutta–Gill at a fixed step h = T/M (T = 1/f one revolution, M steps
+/// per revolution), starting from a knock on the inner caliper x1(0) and zero
+/// expansion history. Reads off the growth rate of x1 (fit of ln|x1| at its
+/// extrema over the second half of the run), its spectral peak (Hann window
+/// over the last 1 s, or the whole run if shorter), the number of hot spots
+/// (maxima of u_i over the last revolution) and the phase of u_o against u_i,
+/// next to the rightmost characteristic root over N = 1..hot-spots-max.
+///
+/// The model is linear: it fixes the shape of the expansion pattern, not its
+/// size. The hot-spot map therefore scales the pattern to a disc thickness
+/// variation (peak-to-peak of u_i + u_o) of --dtv-um and adds the implied
+/// rise δT = u/(a·H/2) to the face temperature of the Section 2 thermal model
+/// as the faces leave the pads at the end of the run.
+///
+/// With --out DIR, writes (atomically):
+///   waveform.csv    t_s,x1_m,x2_m,x3_m,u_i_m,u_o_m (at most ~50 000 rows)
+///   spectrum.csv    frequency_hz,amplitude (amplitude of x1 in m)
+///   profile.csv     angle_deg,u_i_m,u_o_m (the last revolution)
+///   hotspots.csv    angle_deg,temperature_inner_k,temperature_outer_k
+///   simulation.json the --json output
+#[derive(Debug, clap::Args)]
+#[command(verbatim_doc_comment)]
+pub struct Args {
+    /// Rotation speed of the disc f, Hz (revolutions per second).
+    #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
+    speed_hz: f64,
+    /// Simulated time, s.
+    #[arg(long, value_name = "S", default_value_t = DEFAULT_DURATION_S, allow_negative_numbers = true)]
+    duration: f64,
+    /// Steps per revolution M (step h = T/M); at least 20 steps per period of
+    /// the highest undamped natural mode. Default: 40 steps per period of that
+    /// mode (2219 at 41.39 Hz for the paper's parameters).
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    steps_per_rev: Option<i64>,
+    /// Expansion rate α of Eq. (9), dimensionless (the paper uses 1).
+    #[arg(long, value_name = "X", default_value_t = 1.0, allow_negative_numbers = true)]
+    alpha: f64,
+    /// Shrinkage rate β of Eq. (9), dimensionless (the paper uses 1).
+    #[arg(long, value_name = "Y", default_value_t = 1.0, allow_negative_numbers = true)]
+    beta: f64,
+    /// Initial displacement of the inner caliper block x1(0), m (everything
+    /// else starts at 0, with zero expansion history).
+    #[arg(long, value_name = "M", default_value_t = DEFAULT_INITIAL_X1_M, allow_negative_numbers = true)]
+    initial_x1: f64,
+    /// Largest hot-spot number N of the linear comparison (strips 1..=N).
+    #[arg(long, value_name = "N", default_value_t = 30, allow_negative_numbers = true)]
+    hot_spots_max: i64,
+    /// Disc thickness variation the expansion pattern is scaled to for the
+    /// hot-spot map, µm peak-to-peak.
+    #[arg(long, value_name = "U", default_value_t = DEFAULT_DTV_M * 1e6, allow_negative_numbers = true)]
+    dtv_um: f64,
+    #[command(flatten)]
+    params: ParamsArg,
+    /// Write waveform.csv, spectrum.csv, profile.csv, hotspots.csv and
+    /// simulation.json into DIR (created if missing).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Print JSON: {"speed_hz", "duration_s", "steps_per_rev", "growth_per_s",
+    /// "peak_frequency_hz", "hot_spots", "u_phase_deg", "linear":
+    /// {"growth_per_s", "frequency_hz", "hot_spots", …}, "max_surface_temp_k",
+    /// "hot_spot_map": {…}, …}.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Serialize)]
+struct SimulationJson {
+    schema_version: u32,
+    speed_hz: f64,
+    duration_s: f64,
+    steps_per_rev: usize,
+    step_s: f64,
+    steps: usize,
+    steps_per_mode_period: f64,
+    alpha: f64,
+    beta: f64,
+    initial_x1_m: f64,
+    growth_per_s: f64,
+    growth_fit: GrowthJson,
+    peak_frequency_hz: f64,
+    spectrum: SpectrumJson,
+    hot_spots: usize,
+    hot_spots_outer: usize,
+    u_phase_deg: Option<f64>,
+    u_amplitude_ratio: Option<f64>,
+    linear: LinearJson,
+    agreement: AgreementJson,
+    max_surface_temp_k: f64,
+    hot_spot_map: MapJson,
+}
+
+#[derive(Serialize)]
+struct GrowthJson {
+    method: &'static str,
+    start_s: f64,
+    end_s: f64,
+    extrema: usize,
+    rms_residual: f64,
+}
+
+#[derive(Serialize)]
+struct SpectrumJson {
+    window: &'static str,
+    start_s: f64,
+    end_s: f64,
+    frequency_step_hz: f64,
+    peak_amplitude_m: f64,
+}
+
+#[derive(Serialize)]
+struct LinearJson {
+    growth_per_s: f64,
+    frequency_hz: f64,
+    hot_spots: u32,
+    sigma: f64,
+    im: f64,
+    branch: &'static str,
+    u_phase_deg: f64,
+    certified: bool,
+    hot_spot_range: [u32; 2],
+}
+
+#[derive(Serialize)]
+struct AgreementJson {
+    growth_relative_difference: f64,
+    frequency_difference_hz: f64,
+}
+
+#[derive(Serialize)]
+struct MapJson {
+    note: &'static str,
+    dtv_um: f64,
+    scale: f64,
+    pad_exit_s: f64,
+    face_temperature_inner_k: f64,
+    face_temperature_outer_k: f64,
+    face_expansion_pp_inner_um: f64,
+    face_expansion_pp_outer_um: f64,
+    max_inner_k: f64,
+    max_outer_k: f64,
+}
+
+const MAP_NOTE: &str = "the linear model fixes only the shape of the expansion pattern, not its size: \
+                        u_i and u_o are scaled so that the thickness variation (peak-to-peak of u_i + u_o) \
+                        equals dtv_um, and each face's rise is u/(a*H/2) on top of the Section 2 face \
+                        temperature at the last pad exit";
+
+/// Everything a run produced, for the summary and the files.
+struct Outcome {
+    run: Run,
+    analysis: Analysis,
+    map: HotSpotMap,
+    json: SimulationJson,
+}
+
+pub fn run(args: &Args) -> Result<(), Failure> {
+    let params = args.params.load()?;
+    let hot_spots_max = super::roots::hot_spots(args.hot_spots_max)?;
+    let config = config(args)?;
+    let plan = config.plan(&params.mechanical).input()?;
+    if !(args.dtv_um.is_finite() && args.dtv_um > 0.0) {
+        return Err(anyhow::anyhow!(
+            "thickness variation --dtv-um must be a positive number of µm, got {}",
+            args.dtv_um
+        ))
+        .input();
+    }
+    if let Some(dir) = &args.out {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| anyhow::anyhow!("cannot create output directory {}: {e}", dir.display()))
+            .input()?;
+    }
+    let outcome = simulate(args, &params, &config, &plan, hot_spots_max)?;
+    if let Some(dir) = &args.out {
+        write_files(dir, &outcome)?;
+    }
+    if args.json {
+        return print_json(&outcome.json);
+    }
+    print_summary(&outcome, args.out.as_deref());
+    Ok(())
+}
+
+fn config(args: &Args) -> Result<SimConfig, Failure> {
+    let steps_per_rev = match args.steps_per_rev {
+        Some(m) if m < 1 => {
+            return Err(anyhow::anyhow!("steps per revolution --steps-per-rev must be positive, got {m}"))
+                .input();
+        }
+        Some(m) => Some(usize::try_from(m).map_err(anyhow::Error::from).input()?),
+        None => None,
+    };
+    let mut config = SimConfig::new(args.speed_hz, args.duration);
+    config.steps_per_rev = steps_per_rev;
+    config.rates = ThermalRates { alpha: args.alpha, beta: args.beta };
+    config.initial = InitialState { x: [args.initial_x1, 0.0, 0.0], ..InitialState::default() };
+    Ok(config)
+}
+
+/// Errors of the library that follow from the input (exit 2) or from the
+/// run itself (overflow: exit 1).
+fn classify(error: SimError) -> Failure {
+    match error {
+        SimError::NotFinite { .. } => Failure::Runtime(error.into()),
+        other => Failure::Input(other.into()),
+    }
+}
+
+fn simulate(
+    args: &Args,
+    params: &Params,
+    config: &SimConfig,
+    plan: &Plan,
+    hot_spots_max: u32,
+) -> Result<Outcome, Failure> {
+    let bar = ProgressBar::new(plan.steps as u64);
+    if std::io::stderr().is_terminal() {
+        bar.set_style(
+            ProgressStyle::with_template("{spinner} simulating {msg} [{bar:40}] {percent:>3}%  ETA {eta}")
+                .expect("valid template")
+                .progress_chars("=> "),
+        );
+        bar.set_message(format!("{:.3} s at {} Hz", plan.duration_s, plan.speed_hz));
+    } else {
+        bar.set_draw_target(ProgressDrawTarget::hidden());
+    }
+    let run = judder_sim::simulate_with_progress(&params.mechanical, config, |p| {
+        bar.set_position(p.steps_done as u64)
+    })
+    .map_err(classify)?;
+    bar.finish_and_clear();
+
+    let options = AnalysisOptions {
+        spectrum_window_s: AnalysisOptions::default().spectrum_window_s.min(plan.duration_s),
+        ..AnalysisOptions::default()
+    };
+    let analysis = judder_sim::analyse(&run, &options).map_err(classify)?;
+    let linear =
+        judder_sim::rightmost_root(&params.mechanical, plan.speed_hz, config.rates, 1..=hot_spots_max)
+            .map_err(classify)?;
+    let exit = judder_sim::pad_exit_temperatures(&params.thermal, plan.speed_hz, plan.duration_s)
+        .map_err(classify)?;
+    let map = judder_sim::hot_spot_map(
+        &run.last_revolution,
+        &params.thermal,
+        args.dtv_um * 1e-6,
+        [exit.inner_k, exit.outer_k],
+    )
+    .map_err(classify)?;
+    let max = |v: &[f64]| v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let growth = &analysis.growth;
+    let spectrum = &analysis.spectrum;
+    let root = &linear.root;
+    let json = SimulationJson {
+        schema_version: 1,
+        speed_hz: plan.speed_hz,
+        duration_s: plan.duration_s,
+        steps_per_rev: plan.steps_per_rev,
+        step_s: plan.step_s,
+        steps: plan.steps,
+        steps_per_mode_period: plan.steps_per_mode_period,
+        alpha: config.rates.alpha,
+        beta: config.rates.beta,
+        initial_x1_m: config.initial.x[0],
+        growth_per_s: growth.growth_per_s,
+        growth_fit: GrowthJson {
+            method: "least-squares slope of ln|x1| at its extrema (parabolic refinement)",
+            start_s: growth.start_s,
+            end_s: growth.end_s,
+            extrema: growth.extrema,
+            rms_residual: growth.rms_residual,
+        },
+        peak_frequency_hz: spectrum.peak_frequency_hz,
+        spectrum: SpectrumJson {
+            window: "hann, zero-padded to a power of two >= 8x, log-parabolic peak interpolation",
+            start_s: spectrum.start_s,
+            end_s: spectrum.end_s,
+            frequency_step_hz: spectrum.frequency_step_hz,
+            peak_amplitude_m: spectrum.peak_amplitude,
+        },
+        hot_spots: analysis.profile.hot_spots,
+        hot_spots_outer: analysis.profile.hot_spots_outer,
+        u_phase_deg: analysis.profile.u_phase_deg,
+        u_amplitude_ratio: analysis.profile.u_amplitude_ratio,
+        linear: LinearJson {
+            growth_per_s: root.growth_per_s,
+            frequency_hz: root.frequency_hz,
+            hot_spots: linear.hot_spots,
+            sigma: root.s.re,
+            im: root.s.im,
+            branch: root.branch.name(),
+            u_phase_deg: root.mode.u_phase_deg(),
+            certified: linear.certified,
+            hot_spot_range: [linear.range.0, linear.range.1],
+        },
+        agreement: AgreementJson {
+            growth_relative_difference: growth.growth_per_s / root.growth_per_s - 1.0,
+            frequency_difference_hz: spectrum.peak_frequency_hz - root.frequency_hz,
+        },
+        max_surface_temp_k: map.max_k,
+        hot_spot_map: MapJson {
+            note: MAP_NOTE,
+            dtv_um: map.dtv_m * 1e6,
+            scale: map.scale,
+            pad_exit_s: exit.time_s,
+            face_temperature_inner_k: exit.inner_k,
+            face_temperature_outer_k: exit.outer_k,
+            face_expansion_pp_inner_um: map.face_expansion_pp_m[0] * 1e6,
+            face_expansion_pp_outer_um: map.face_expansion_pp_m[1] * 1e6,
+            max_inner_k: max(&map.inner_k),
+            max_outer_k: max(&map.outer_k),
+        },
+    };
+    Ok(Outcome { run, analysis, map, json })
+}
+
+fn write_files(dir: &Path, outcome: &Outcome) -> Result<(), Failure> {
+    let runtime = |e: judder_io::IoError| Failure::Runtime(e.into());
+    let run = &outcome.run;
+    atomic_write_with(&dir.join("waveform.csv"), |w: &mut dyn Write| {
+        writeln!(w, "t_s,x1_m,x2_m,x3_m,u_i_m,u_o_m")?;
+        for s in &run.waveform {
+            let row = [s.time_s, s.x[0], s.x[1], s.x[2], s.u_i, s.u_o];
+            writeln!(w, "{}", row.map(fmt_f64).join(","))?;
+        }
+        Ok(())
+    })
+    .map_err(runtime)?;
+    let spectrum = &outcome.analysis.spectrum;
+    atomic_write_with(&dir.join("spectrum.csv"), |w: &mut dyn Write| {
+        writeln!(w, "frequency_hz,amplitude")?;
+        for (k, a) in spectrum.amplitude.iter().enumerate() {
+            writeln!(w, "{},{}", fmt_f64(spectrum.frequency_hz(k)), fmt_f64(*a))?;
+        }
+        Ok(())
+    })
+    .map_err(runtime)?;
+    let revolution = &run.last_revolution;
+    atomic_write_with(&dir.join("profile.csv"), |w: &mut dyn Write| {
+        writeln!(w, "angle_deg,u_i_m,u_o_m")?;
+        for j in 0..revolution.u_i.len() {
+            let row = [revolution.angle_deg(j), revolution.u_i[j], revolution.u_o[j]];
+            writeln!(w, "{}", row.map(fmt_f64).join(","))?;
+        }
+        Ok(())
+    })
+    .map_err(runtime)?;
+    let map = &outcome.map;
+    atomic_write_with(&dir.join("hotspots.csv"), |w: &mut dyn Write| {
+        writeln!(w, "angle_deg,temperature_inner_k,temperature_outer_k")?;
+        for j in 0..map.angle_deg.len() {
+            let row = [map.angle_deg[j], map.inner_k[j], map.outer_k[j]];
+            writeln!(w, "{}", row.map(fmt_f64).join(","))?;
+        }
+        Ok(())
+    })
+    .map_err(runtime)?;
+    let text = serde_json::to_string_pretty(&outcome.json).map_err(|e| Failure::Runtime(e.into()))?;
+    judder_io::atomic_write(&dir.join("simulation.json"), format!("{text}\n").as_bytes()).map_err(runtime)
+}
+
+fn print_summary(outcome: &Outcome, out: Option<&Path>) {
+    let j = &outcome.json;
+    let l = &j.linear;
+    println!(
+        "Simulation at {} Hz for {:.6} s: M = {} steps per revolution (h = {:.3e} s, {} steps, {:.1} per \
+         period of the highest mode), alpha = {}, beta = {}, x1(0) = {:e} m",
+        j.speed_hz,
+        j.duration_s,
+        j.steps_per_rev,
+        j.step_s,
+        j.steps,
+        j.steps_per_mode_period,
+        j.alpha,
+        j.beta,
+        j.initial_x1_m
+    );
+    let phase = |p: Option<f64>| p.map_or("n/a".into(), |p| format!("{p:.2}°"));
+    let mut table = Table::new(&[
+        "",
+        "simulation",
+        &format!("linear (rightmost root, N = {}..{})", l.hot_spot_range[0], l.hot_spot_range[1]),
+        "difference",
+    ]);
+    table.row(vec![
+        "growth rate 1/s".into(),
+        format!("{:.6}", j.growth_per_s),
+        format!("{:.6}", l.growth_per_s),
+        format!("{:+.2e} relative", j.agreement.growth_relative_difference),
+    ]);
+    table.row(vec![
+        "frequency Hz".into(),
+        format!("{:.4}", j.peak_frequency_hz),
+        format!("{:.4}", l.frequency_hz),
+        format!("{:+.4} Hz", j.agreement.frequency_difference_hz),
+    ]);
+    table.row(vec![
+        "hot spots".into(),
+        format!("{} inner, {} outer", j.hot_spots, j.hot_spots_outer),
+        l.hot_spots.to_string(),
+        String::new(),
+    ]);
+    table.row(vec![
+        "phase u_o vs u_i".into(),
+        phase(j.u_phase_deg),
+        format!("{:.2}° ({} root)", l.u_phase_deg, l.branch),
+        String::new(),
+    ]);
+    print!("{}", table.render());
+    println!(
+        "growth fit over {:.2}–{:.2} s ({} extrema); spectrum over {:.2}–{:.2} s; linear roots {}",
+        j.growth_fit.start_s,
+        j.growth_fit.end_s,
+        j.growth_fit.extrema,
+        j.spectrum.start_s,
+        j.spectrum.end_s,
+        if l.certified { "certified" } else { "NOT all certified" }
+    );
+    let m = &j.hot_spot_map;
+    println!(
+        "Hot-spot map (Fig. 10): the linear model fixes only the shape of u, not its size; scaled to a \
+         thickness variation of {} µm (faces {:.1} / {:.1} µm peak-to-peak) on the Section 2 face \
+         temperature at pad exit ({:.1} K / {:.1} K at {:.3} s): max {:.1} K inner, {:.1} K outer",
+        m.dtv_um,
+        m.face_expansion_pp_inner_um,
+        m.face_expansion_pp_outer_um,
+        m.face_temperature_inner_k,
+        m.face_temperature_outer_k,
+        m.pad_exit_s,
+        m.max_inner_k,
+        m.max_outer_k
+    );
+    if let Some(dir) = out {
+        println!(
+            "wrote {}/{{waveform.csv,spectrum.csv,profile.csv,hotspots.csv,simulation.json}}",
+            dir.display()
+        );
+    }
+}
