@@ -17,6 +17,22 @@ pub fn atomic_write_with(
     path: &Path,
     fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
 ) -> Result<(), IoError> {
+    write_renamed(path, fill, true)
+}
+
+/// As [`atomic_write`] but without the fsync: the rename still makes the
+/// file appear whole or not at all to a process that reads it after this
+/// one is killed, but a power cut may lose it. For checkpoints, which are
+/// validated when read and recomputed when missing.
+pub fn atomic_write_unsynced(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
+    write_renamed(path, |w| w.write_all(bytes), false)
+}
+
+fn write_renamed(
+    path: &Path,
+    fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+    sync: bool,
+) -> Result<(), IoError> {
     let error = |source| IoError::Write { path: path.to_owned(), source };
     let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
     let name = path
@@ -28,7 +44,9 @@ pub fn atomic_write_with(
         let mut writer = std::io::BufWriter::new(file);
         fill(&mut writer)?;
         let file = writer.into_inner().map_err(|e| e.into_error())?;
-        file.sync_all()?;
+        if sync {
+            file.sync_all()?;
+        }
         fs::rename(&tmp, path)
     })();
     if result.is_err() {
@@ -63,6 +81,16 @@ mod tests {
         });
         assert!(err.is_err());
         assert_eq!(fs::read_to_string(&path).unwrap(), "old");
+        assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn unsynced_write_replaces_too() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("unit.json");
+        atomic_write_unsynced(&path, b"first").unwrap();
+        atomic_write_unsynced(&path, b"second").unwrap();
+        assert_eq!(fs::read_to_string(&path).unwrap(), "second");
         assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1);
     }
 

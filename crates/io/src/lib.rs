@@ -6,7 +6,7 @@ mod atomic;
 mod error;
 mod params_file;
 
-pub use atomic::{atomic_write, atomic_write_with};
+pub use atomic::{atomic_write, atomic_write_unsynced, atomic_write_with};
 pub use error::IoError;
 pub use params_file::{ParamsDocument, load_params, params_from_json, params_from_value};
 

@@ -144,26 +144,29 @@ pub fn run_sweep(
         let units = unit_count(def);
         let done = AtomicU64::new(0);
         let resumed = AtomicU64::new(0);
-        let results: Vec<UnitResult> = (0..units)
+        let results: Vec<(UnitResult, u64)> = (0..units)
             .into_par_iter()
             .map(|index| {
-                let unit =
-                    match options.resume.then(|| output::load_checkpoint(out, index, &fingerprint)).flatten()
-                    {
-                        Some(unit) => {
-                            resumed.fetch_add(1, Ordering::Relaxed);
-                            unit
-                        }
-                        None => {
-                            let unit = compute_unit(def, &rates, index);
-                            output::save_checkpoint(out, &fingerprint, &unit)?;
-                            unit
-                        }
-                    };
+                let loaded =
+                    options.resume.then(|| output::load_checkpoint(out, index, &fingerprint)).flatten();
+                let (unit, rows) = match loaded {
+                    Some(unit) => {
+                        resumed.fetch_add(1, Ordering::Relaxed);
+                        // Rows are rewritten from the checkpoint, never trusted from disk.
+                        let (text, rows) = output::unit_rows(def, &unit);
+                        judder_io::atomic_write_unsynced(&output::rows_path(out, index), text.as_bytes())?;
+                        (unit, rows)
+                    }
+                    None => {
+                        let unit = compute_unit(def, &rates, index);
+                        let rows = output::save_unit(def, out, &fingerprint, &unit)?;
+                        (unit, rows)
+                    }
+                };
                 let cells =
                     done.fetch_add(unit.cells.len() as u64, Ordering::Relaxed) + unit.cells.len() as u64;
                 progress(cells);
-                Ok(unit)
+                Ok((unit, rows))
             })
             .collect::<Result<_, SweepError>>()?;
 
@@ -171,7 +174,9 @@ pub fn run_sweep(
         let strips = def.hot_spots.len();
         let mut cells = vec![Vec::with_capacity(def.speeds.len()); strips];
         let mut work = WorkStats::default();
-        for unit in &results {
+        let mut roots = 0;
+        for (unit, rows) in &results {
+            roots += rows;
             work.add(&unit.stats);
             let per_strip = unit.cells.len() / strips;
             for (strip, chunk) in unit.cells.chunks(per_strip).enumerate() {
@@ -181,15 +186,16 @@ pub fn run_sweep(
         drop(results);
         let grid_s = started.elapsed().as_secs_f64();
         let grid = Grid { def, rates: &rates, cells };
-        // The band analysis (compute) overlaps writing roots.csv (mostly I/O).
-        let ((bands, band_stats, bands_s), roots) = rayon::join(
+        // The band analysis (compute) overlaps writing roots.csv (I/O: the
+        // units' row blocks, formatted by the workers, copied in order).
+        let ((bands, band_stats, bands_s), written) = rayon::join(
             || {
                 let (bands, stats) = bands::analyse(&grid);
                 (bands, stats, started.elapsed().as_secs_f64() - grid_s)
             },
-            || output::write_roots(&out.join("roots.csv"), def, &grid.cells),
+            || output::write_roots(&out.join("roots.csv"), out, units),
         );
-        let roots = roots?;
+        written?;
         let bands_file = BandsFile { schema_version: SCHEMA_VERSION, bands };
         output::write_json(&out.join("bands.json"), &bands_file)?;
         if matches!(def.rates, RatesSpec::Thermal { .. }) {

@@ -4,12 +4,12 @@
 use std::path::{Path, PathBuf};
 
 use judder_det::Branch;
-use judder_io::{atomic_write, atomic_write_with, fmt_f64};
+use judder_io::{atomic_write, atomic_write_unsynced, atomic_write_with, fmt_f64};
 use judder_model::ThermalRates;
 use serde::{Deserialize, Serialize};
 
 use crate::bands::{Band, BandStats, THERMAL_BRANCHES};
-use crate::compute::{Cell, UnitResult, WorkStats};
+use crate::compute::{UnitResult, WorkStats};
 use crate::{SweepDefinition, SweepError};
 
 /// Version of the bands.json and summary.json layouts.
@@ -109,62 +109,54 @@ impl SweepInfo {
     }
 }
 
-/// Speeds formatted per parallel task when writing roots.csv.
-const CSV_SPEEDS_PER_TASK: usize = 256;
-/// Tasks formatted before their text is written (bounds the memory held).
-const CSV_TASKS_PER_BATCH: usize = 32;
-
-/// Writes roots.csv: one row per thermal root per grid point, sorted by
-/// speed, then hot spots, then branch; numbers in shortest round-trip form.
-/// `cells[strip][speed]`. Rows are formatted in parallel in blocks of speeds
-/// and written in order. Returns the number of rows.
-pub fn write_roots(path: &Path, def: &SweepDefinition, cells: &[Vec<Cell>]) -> Result<u64, SweepError> {
-    use rayon::prelude::*;
+/// The rows of roots.csv for one unit, in file order (speed, then hot
+/// spots, then branch; `anti-phase` before `in-phase`), numbers in shortest
+/// round-trip form, and their number. A unit covers consecutive speeds, so
+/// its rows are one contiguous block of the file.
+pub fn unit_rows(def: &SweepDefinition, unit: &UnitResult) -> (String, u64) {
     use std::fmt::Write as _;
-
-    let format_block = |block: usize| -> (String, u64) {
-        let mut text = String::with_capacity(CSV_SPEEDS_PER_TASK * cells.len() * 2 * 110);
-        let mut rows = 0;
-        let end = ((block + 1) * CSV_SPEEDS_PER_TASK).min(def.speeds.len());
-        for k in block * CSV_SPEEDS_PER_TASK..end {
-            let speed = def.speeds.at(k);
-            for strip in cells {
-                let cell = &strip[k];
-                for branch in THERMAL_BRANCHES {
-                    if let Some(s) = cell.root(branch) {
-                        // `{:?}` is Rust's shortest round-trip form (= fmt_f64).
-                        let _ = writeln!(
-                            text,
-                            "{speed:?},{},{},{:?},{:?},{:?},{:?},{}",
-                            cell.hot_spots,
-                            branch.name(),
-                            s.re,
-                            s.im,
-                            s.re * std::f64::consts::TAU * speed,
-                            s.im * speed,
-                            cell.certified
-                        );
-                        rows += 1;
-                    }
+    let strips = def.hot_spots.len();
+    let per_strip = unit.cells.len() / strips.max(1);
+    let mut text = String::with_capacity(unit.cells.len() * 2 * 110);
+    let mut rows = 0;
+    for j in 0..per_strip {
+        for strip in 0..strips {
+            let cell = &unit.cells[strip * per_strip + j];
+            let speed = def.speeds.at(cell.speed_index as usize);
+            for branch in THERMAL_BRANCHES {
+                if let Some(s) = cell.root(branch) {
+                    // `{:?}` is Rust's shortest round-trip form (= fmt_f64).
+                    let _ = writeln!(
+                        text,
+                        "{speed:?},{},{},{:?},{:?},{:?},{:?},{}",
+                        cell.hot_spots,
+                        branch.name(),
+                        s.re,
+                        s.im,
+                        s.re * std::f64::consts::TAU * speed,
+                        s.im * speed,
+                        cell.certified
+                    );
+                    rows += 1;
                 }
             }
         }
-        (text, rows)
-    };
-    let blocks = def.speeds.len().div_ceil(CSV_SPEEDS_PER_TASK);
-    let mut rows = 0;
+    }
+    (text, rows)
+}
+
+/// Writes roots.csv (atomically, durably): the header, then the rows of
+/// every unit in unit order, copied from their checkpoint parts.
+pub fn write_roots(path: &Path, out: &Path, units: usize) -> Result<(), SweepError> {
     atomic_write_with(path, |w| {
         writeln!(w, "{ROOTS_HEADER}")?;
-        for batch in (0..blocks).collect::<Vec<_>>().chunks(CSV_TASKS_PER_BATCH) {
-            let texts: Vec<(String, u64)> = batch.par_iter().map(|&b| format_block(b)).collect();
-            for (text, n) in texts {
-                w.write_all(text.as_bytes())?;
-                rows += n;
-            }
+        for index in 0..units {
+            let mut part = std::fs::File::open(rows_path(out, index))?;
+            std::io::copy(&mut part, w)?;
         }
         Ok(())
     })?;
-    Ok(rows)
+    Ok(())
 }
 
 /// Writes rates.csv (speed_hz,alpha,beta) for the thermal-rates mode.
@@ -232,6 +224,11 @@ pub fn checkpoint_path(out: &Path, index: usize) -> PathBuf {
     checkpoint_dir(out).join(format!("unit-{index:06}.json"))
 }
 
+/// Path of unit `index`'s block of roots.csv rows.
+pub fn rows_path(out: &Path, index: usize) -> PathBuf {
+    checkpoint_dir(out).join(format!("unit-{index:06}.csv"))
+}
+
 /// Loads unit `index`'s checkpoint if it exists and belongs to this sweep.
 pub fn load_checkpoint(out: &Path, index: usize, fingerprint: &str) -> Option<UnitResult> {
     let text = std::fs::read_to_string(checkpoint_path(out, index)).ok()?;
@@ -239,13 +236,33 @@ pub fn load_checkpoint(out: &Path, index: usize, fingerprint: &str) -> Option<Un
     (checkpoint.fingerprint == fingerprint && checkpoint.unit.index == index).then_some(checkpoint.unit)
 }
 
-/// Saves a unit's checkpoint atomically.
+/// Saves a unit: its block of roots.csv rows, then its checkpoint (whose
+/// presence marks the unit done). Both are renamed into place but not
+/// fsynced: a checkpoint lost to a power cut is recomputed, a damaged one
+/// fails to parse and is recomputed, and the rows are always rewritten from
+/// the checkpoint's cells when a unit is resumed. Returns the number of rows.
+pub fn save_unit(
+    def: &SweepDefinition,
+    out: &Path,
+    fingerprint: &str,
+    unit: &UnitResult,
+) -> Result<u64, SweepError> {
+    let dir = checkpoint_dir(out);
+    std::fs::create_dir_all(&dir)
+        .map_err(|source| SweepError::Io(judder_io::IoError::Write { path: dir.clone(), source }))?;
+    let (rows_text, rows) = unit_rows(def, unit);
+    atomic_write_unsynced(&rows_path(out, unit.index), rows_text.as_bytes())?;
+    save_checkpoint(out, fingerprint, unit)?;
+    Ok(rows)
+}
+
+/// Saves a unit's checkpoint alone (see [`save_unit`]).
 pub fn save_checkpoint(out: &Path, fingerprint: &str, unit: &UnitResult) -> Result<(), SweepError> {
     let checkpoint = Checkpoint { fingerprint: fingerprint.to_owned(), unit: unit.clone() };
     let text = serde_json::to_string(&checkpoint).expect("checkpoints serialise");
     let dir = checkpoint_dir(out);
     std::fs::create_dir_all(&dir)
         .map_err(|source| SweepError::Io(judder_io::IoError::Write { path: dir.clone(), source }))?;
-    atomic_write(&checkpoint_path(out, unit.index), text.as_bytes())?;
+    atomic_write_unsynced(&checkpoint_path(out, unit.index), text.as_bytes())?;
     Ok(())
 }
