@@ -1,25 +1,8 @@
 //! End-to-end tests of the `judder` binary: output contracts and exit codes.
 
-use std::process::{Command, Output};
+mod common;
 
-fn judder(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_judder")).args(args).output().unwrap()
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = judder(args);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    serde_json::from_slice(&out.stdout).unwrap()
-}
-
-fn assert_input_error(args: &[&str], needle: &str) {
-    let out = judder(args);
-    assert_eq!(out.status.code(), Some(2), "{args:?}");
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(stderr.contains(needle), "{args:?}: {stderr}");
-    assert_eq!(stderr.trim_end().lines().count(), 1, "one line: {stderr}");
-    assert!(!stderr.contains("panicked"));
-}
+use common::{assert_input_error, json, judder};
 
 #[test]
 fn roots_json_contract() {

@@ -2,27 +2,11 @@
 //! report` on real results of the binary: the files written, and exit code 2
 //! with a one-line message naming the file for bad input.
 
+mod common;
+
+use common::{assert_input_error, ok};
+
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn judder(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_judder")).args(args).output().unwrap()
-}
-
-fn ok(args: &[&str]) -> String {
-    let out = judder(args);
-    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
-
-fn assert_input_error(args: &[&str], needle: &str) {
-    let out = judder(args);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
-    assert!(stderr.contains(needle), "{args:?}: {stderr}");
-    assert_eq!(stderr.trim_end().lines().count(), 1, "one line: {stderr}");
-    assert!(!stderr.contains("panicked"));
-}
 
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()

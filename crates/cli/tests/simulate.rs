@@ -1,34 +1,9 @@
 //! End-to-end tests of `judder simulate`: the JSON contract, the files it
 //! writes and its exit codes (issue 5).
 
-use std::path::Path;
-use std::process::{Command, Output};
+mod common;
 
-fn judder(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_judder")).args(args).output().unwrap()
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = judder(args);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    // stderr is not a terminal here: no progress bar, nothing at all.
-    assert!(out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
-    serde_json::from_slice(&out.stdout).unwrap()
-}
-
-fn number(v: &serde_json::Value, key: &str) -> f64 {
-    v.pointer(key).and_then(serde_json::Value::as_f64).unwrap_or_else(|| panic!("{key} in {v}"))
-}
-
-fn assert_input_error(args: &[&str], needle: &str) {
-    let out = judder(args);
-    assert_eq!(out.status.code(), Some(2), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(stderr.contains(needle), "{args:?}: {stderr}");
-    assert_eq!(stderr.trim_end().lines().count(), 1, "one line: {stderr}");
-    assert!(!stderr.contains("panicked"));
-    assert!(out.stdout.is_empty());
-}
+use common::{assert_input_error, json, judder, number, read};
 
 /// The contract of issue 5 at the paper's operating point (10 s, default M):
 /// simulation and linear analysis agree, 10 hot spots out of phase, and the
@@ -58,10 +33,6 @@ fn json_contract_at_41_39_hz() {
     assert!(v["hot_spot_map"]["note"].as_str().unwrap().contains("shape"));
     assert!(number(&v, "/hot_spot_map/max_inner_k") <= number(&v, "/max_surface_temp_k"));
     assert_eq!(v["schema_version"], 1);
-}
-
-fn read(dir: &Path, name: &str) -> String {
-    std::fs::read_to_string(dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 
 /// `--out` writes the five files; simulation.json is the --json output.

@@ -1,23 +1,12 @@
 //! End-to-end tests of `judder sweep` and `judder bands`: output files,
 //! determinism across threads, resumption after a kill, bad input.
 
-use std::path::Path;
-use std::process::{Command, Output, Stdio};
+mod common;
+
+use common::{judder, read, write};
+
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
-
-fn judder(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_judder")).args(args).output().unwrap()
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> String {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p.to_str().unwrap().to_owned()
-}
-
-fn read(dir: &Path, name: &str) -> String {
-    std::fs::read_to_string(dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
-}
 
 const SMALL: &str = r#"{"name": "small", "speed_hz": {"from": 39.0, "to": 44.0, "step": 0.05}, "hot_spots": {"from": 9, "to": 11}}"#;
 

@@ -1,32 +1,11 @@
 //! End-to-end tests of `judder thermal` (issue 4): the JSON contract, the
 //! files written, and exit code 2 for bad input.
 
+mod common;
+
+use common::{assert_input_error, json, judder, number};
+
 use std::f64::consts::PI;
-use std::process::{Command, Output};
-
-fn judder(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_judder")).args(args).output().unwrap()
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = judder(args);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    serde_json::from_slice(&out.stdout).unwrap()
-}
-
-fn number(v: &serde_json::Value, key: &str) -> f64 {
-    v[key].as_f64().unwrap_or_else(|| panic!("{key} is not a number: {v}"))
-}
-
-fn assert_input_error(args: &[&str], needle: &str) {
-    let out = judder(args);
-    assert_eq!(out.status.code(), Some(2), "{args:?}");
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(stderr.contains(needle), "{args:?}: {stderr}");
-    assert_eq!(stderr.trim_end().lines().count(), 1, "one line: {stderr}");
-    assert!(!stderr.contains("panicked"));
-    assert!(out.stdout.is_empty(), "{args:?}");
-}
 
 /// Table 1's example, ω = 251 rad/s for 10 s: every key, in order, with the
 /// paper's numbers (q_in = 1.021e7 W/m², h = 32.6 W/(m²K), loss 0.395 %).

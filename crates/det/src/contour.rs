@@ -498,17 +498,7 @@ fn sample_segment<F: LogDerivative + ?Sized>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Evaluation;
-
-    struct Poly(Vec<Complex64>);
-    impl LogDerivative for Poly {
-        fn evaluate(&self, s: Complex64) -> Evaluation {
-            Evaluation {
-                log_derivative: self.0.iter().map(|r| (s - r).inv()).sum(),
-                ln_det: self.0.iter().map(|r| (s - r).ln()).sum(),
-            }
-        }
-    }
+    use crate::test_functions::Poly;
 
     /// Each Gauss rule integrates x^k exactly up to degree 2g − 1 and each
     /// Kronrod rule up to 3g + 1 (g Gauss points): guards the transcribed

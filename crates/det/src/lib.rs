@@ -20,6 +20,8 @@ mod matrix;
 pub mod newton;
 mod region;
 mod roots;
+#[cfg(test)]
+mod test_functions;
 
 pub use branch::{Branch, ComplexMode, Phasor, THERMAL_LOOP_BOUND, classify};
 pub use error::DetError;

@@ -348,17 +348,7 @@ fn power_sums_match(ints: &ContourIntegrals, roots: &[Complex64], tolerance: f64
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Evaluation;
-
-    struct Poly(Vec<Complex64>);
-    impl LogDerivative for Poly {
-        fn evaluate(&self, s: Complex64) -> Evaluation {
-            Evaluation {
-                log_derivative: self.0.iter().map(|r| (s - r).inv()).sum(),
-                ln_det: self.0.iter().map(|r| (s - r).ln()).sum(),
-            }
-        }
-    }
+    use crate::test_functions::Poly;
 
     fn c(re: f64, im: f64) -> Complex64 {
         Complex64::new(re, im)
