@@ -198,8 +198,8 @@ pub(crate) fn dash(theme: Theme) -> (i32, i32) {
 }
 
 /// Draws the legend of the labelled lines at `position`.
-pub(crate) fn legend<'a, DB: DrawingBackend + 'a>(
-    chart: &mut LinearChart<'a, DB>,
+pub(crate) fn legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
     theme: Theme,
     position: SeriesLabelPosition,
 ) -> DrawResult {

@@ -136,16 +136,7 @@ pub(crate) fn waveform<DB: DrawingBackend>(
             .label(format!("fit: σω = {g:.4} 1/s (linear analysis {:.4} 1/s)", s.linear.growth_per_s))
             .legend(move |(x, y)| DashedPathElement::new(vec![(x, y), (x + 26, y)], 6, 4, fit_style));
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::LowerRight)
-        .margin(theme.ipx(10.0))
-        .legend_area_size(theme.ipx(34.0))
-        .background_style(WHITE.mix(0.92))
-        .border_style(GRID)
-        .label_font(theme.note())
-        .draw()?;
-    Ok(())
+    legend(&mut chart, theme, SeriesLabelPosition::LowerRight)
 }
 
 /// Fig. 8: the amplitude spectrum of x1 up to 2.5 × its peak, and around

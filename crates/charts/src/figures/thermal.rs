@@ -4,9 +4,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::common::{Axes, Line, extent, legend, line_chart, padded};
-use crate::ThermalData;
 use crate::figure::DrawResult;
 use crate::style::{PAIR, Theme};
+use crate::{ThermalData, ThermalRow};
 
 /// The rotation period of the run from revolutions.csv, s.
 fn period_s(data: &ThermalData) -> Option<f64> {
@@ -85,19 +85,7 @@ pub(crate) fn mean<DB: DrawingBackend>(
     title: &str,
     data: &ThermalData,
 ) -> DrawResult {
-    let theme = Theme::for_width(root.dim_in_pixel().0);
-    root.fill(&WHITE)?;
-    let points: Vec<(f64, f64)> = data.samples.iter().map(|r| (r.t_s, r.mean_k)).collect();
-    let y = extent(points.iter().map(|p| p.1)).unwrap_or((0.0, 1.0));
-    let axes = Axes {
-        x_desc: "time t (s)",
-        y_desc: "mean temperature T_ave (K)",
-        x: time_range(data),
-        y: padded(y, 0.04, 0.08),
-    };
-    let lines = [Line { label: String::new(), points, colour: PAIR[0], dashed: false }];
-    line_chart(root, theme, Some((title, theme.title())), &axes, &lines)?;
-    Ok(())
+    time_series(root, title, data, "mean temperature T_ave (K)", |r| r.mean_k)
 }
 
 /// Fig. 4: the disc thickness.
@@ -106,16 +94,22 @@ pub(crate) fn thickness<DB: DrawingBackend>(
     title: &str,
     data: &ThermalData,
 ) -> DrawResult {
+    time_series(root, title, data, "disc thickness H′ (mm)", |r| 1e3 * r.thickness_m)
+}
+
+/// One quantity of thermal.csv against time, as a single line.
+fn time_series<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    data: &ThermalData,
+    y_desc: &'static str,
+    value: impl Fn(&ThermalRow) -> f64,
+) -> DrawResult {
     let theme = Theme::for_width(root.dim_in_pixel().0);
     root.fill(&WHITE)?;
-    let points: Vec<(f64, f64)> = data.samples.iter().map(|r| (r.t_s, 1e3 * r.thickness_m)).collect();
+    let points: Vec<(f64, f64)> = data.samples.iter().map(|r| (r.t_s, value(r))).collect();
     let y = extent(points.iter().map(|p| p.1)).unwrap_or((0.0, 1.0));
-    let axes = Axes {
-        x_desc: "time t (s)",
-        y_desc: "disc thickness H′ (mm)",
-        x: time_range(data),
-        y: padded(y, 0.04, 0.08),
-    };
+    let axes = Axes { x_desc: "time t (s)", y_desc, x: time_range(data), y: padded(y, 0.04, 0.08) };
     let lines = [Line { label: String::new(), points, colour: PAIR[0], dashed: false }];
     line_chart(root, theme, Some((title, theme.title())), &axes, &lines)?;
     Ok(())
