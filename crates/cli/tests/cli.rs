@@ -96,7 +96,7 @@ fn bad_input_exits_2_with_one_line() {
     let malformed = write("malformed.json", "{\"mechanical\": {\"m1\": 2.2,");
     assert_input_error(&["modes", "--params", &malformed], "malformed.json");
     let unknown = write("unknown.json", "{\"mechanical\": {\"mass\": 2.2}}");
-    assert_input_error(&["params", "--params", &unknown], "unknown field `mass`");
+    assert_input_error(&["params", "--params", &unknown], "unknown key `mass`");
     let negative = write("negative.json", "{\"mechanical\": {\"m3\": -58.4}}");
     assert_input_error(&["roots", "--speed-hz", "40", "--hot-spots", "3", "--params", &negative], "m3");
     assert_input_error(&["roots", "--speed-hz", "fast", "--hot-spots", "3"], "invalid value");

@@ -2,6 +2,8 @@
 
 use num_complex::Complex64;
 
+use judder_model::Branch;
+
 use crate::CharacteristicMatrix;
 
 /// Amplitude ratio and phase of one unknown of a complex mode.
@@ -61,39 +63,6 @@ impl ComplexMode {
         } else {
             d
         }
-    }
-}
-
-/// Which family a root belongs to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Branch {
-    /// Thermal root whose face expansions u_i, u_o move together.
-    InPhase,
-    /// Thermal root whose face expansions are opposite (Table 4): the one
-    /// the 400 Hz mode drives unstable.
-    AntiPhase,
-    /// Any other root: a damped vibration mode of the caliper and disc.
-    Mechanical,
-}
-
-impl Branch {
-    /// The name used in every output file.
-    pub fn name(self) -> &'static str {
-        match self {
-            Branch::InPhase => "in-phase",
-            Branch::AntiPhase => "anti-phase",
-            Branch::Mechanical => "mechanical",
-        }
-    }
-
-    /// Whether the root is one of the thermal pair.
-    pub fn is_thermal(self) -> bool {
-        self != Branch::Mechanical
-    }
-
-    /// Parses [`Self::name`].
-    pub fn from_name(name: &str) -> Option<Self> {
-        [Branch::InPhase, Branch::AntiPhase, Branch::Mechanical].into_iter().find(|b| b.name() == name)
     }
 }
 

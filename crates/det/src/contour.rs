@@ -204,6 +204,20 @@ pub enum ContourFailure {
     },
 }
 
+impl std::fmt::Display for ContourFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::NearRoot { edge, at } => {
+                write!(f, "a root lies on or next to the {} edge, near s = {at}", edge.name())
+            }
+            Self::NonFinite { edge, at } => {
+                write!(f, "the integrand is not finite at s = {at} on the {} edge", edge.name())
+            }
+            Self::NotInteger { value } => write!(f, "the quadrature gave a count of {value}, not an integer"),
+        }
+    }
+}
+
 impl ContourFailure {
     /// The edge to move, if the failure points at one.
     pub fn edge(&self) -> Option<Edge> {

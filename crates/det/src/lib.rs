@@ -23,12 +23,14 @@ mod roots;
 #[cfg(test)]
 mod test_functions;
 
-pub use branch::{Branch, ComplexMode, Phasor, THERMAL_LOOP_BOUND, classify};
+pub use branch::{ComplexMode, Phasor, THERMAL_LOOP_BOUND, classify};
+pub use contour::ContourFailure;
 pub use error::DetError;
+pub use judder_model::Branch;
 pub use matrix::{CharacteristicMatrix, DIM, Evaluation};
 pub use newton::{LogDerivative, NewtonOptions, NewtonResult, Termination};
 pub use region::{Edge, Region};
-pub use roots::{RootOptions, RootSet, SolveStats, find_roots, find_roots_sharing, sort_roots};
+pub use roots::{Certificate, RootOptions, RootSet, SolveStats, find_roots, find_roots_sharing, sort_roots};
 
 use num_complex::Complex64;
 
@@ -62,10 +64,11 @@ pub struct StripSolution {
     pub hot_spots: u32,
     /// The rectangle searched: σ range × [N − ½, N + ½).
     pub region: Region,
-    /// Roots in the region by the argument principle.
-    pub count: usize,
-    /// Whether the count is certified and all its roots were found.
-    pub certified: bool,
+    /// Roots in the region by the argument principle; None when no contour
+    /// could be integrated ([`RootSet::count`]).
+    pub count: Option<usize>,
+    /// Whether, and why not, the count is certified and all roots found.
+    pub certificate: Certificate,
     /// Roots sorted by σ, largest first.
     pub roots: Vec<StripRoot>,
     /// Work done.
@@ -73,6 +76,11 @@ pub struct StripSolution {
 }
 
 impl StripSolution {
+    /// Whether the count is certified and every counted root was found.
+    pub fn certified(&self) -> bool {
+        self.certificate.is_certified()
+    }
+
     /// The root of the given branch, if the strip has one.
     pub fn branch(&self, branch: Branch) -> Option<&StripRoot> {
         self.roots.iter().find(|r| r.branch == branch)
@@ -142,7 +150,7 @@ impl<'a> StripSolver<'a> {
             hot_spots,
             region,
             count: set.count,
-            certified: set.certified,
+            certificate: set.certificate,
             roots,
             stats: set.stats,
         })

@@ -34,6 +34,16 @@ pub enum Edge {
 impl Edge {
     /// All edges in counter-clockwise order, starting at the bottom.
     pub const ALL: [Edge; 4] = [Edge::Bottom, Edge::Right, Edge::Top, Edge::Left];
+
+    /// The edge in words: `bottom (Im s = im_min)`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Edge::Bottom => "bottom (Im s = im_min)",
+            Edge::Right => "right (σ = σ_max)",
+            Edge::Top => "top (Im s = im_max)",
+            Edge::Left => "left (σ = σ_min)",
+        }
+    }
 }
 
 impl Region {

@@ -15,7 +15,7 @@
 
 use num_complex::Complex64;
 
-use crate::contour::{self, ContourIntegrals, ContourOptions, EdgeQuadrature, MAX_MOMENT};
+use crate::contour::{self, ContourFailure, ContourIntegrals, ContourOptions, EdgeQuadrature, MAX_MOMENT};
 use crate::newton::{self, LogDerivative, NewtonOptions};
 use crate::region::Region;
 
@@ -79,21 +79,101 @@ impl SolveStats {
     }
 }
 
+/// Why a root set is, or is not, certified.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Certificate {
+    /// The argument-principle count is established and every counted root
+    /// was found: as many distinct roots as the count, inside the contour,
+    /// with power sums equal to the moments (in every sub-rectangle when the
+    /// rectangle was subdivided).
+    Certified,
+    /// No contour around the region could be integrated, even after moving
+    /// its edges outwards: the reason of the last attempt.
+    ContourRefused {
+        /// Why the last contour was refused.
+        reason: ContourFailure,
+    },
+    /// The roots found in a (sub-)rectangle do not match its count, or their
+    /// power sums disagree with its moments, and it could not be split into
+    /// halves with consistent counts.
+    CountMismatch {
+        /// Roots counted in that rectangle by the argument principle.
+        counted: usize,
+        /// Distinct roots found there by Newton.
+        found: usize,
+    },
+    /// A sub-rectangle still holds more roots than the moments locate
+    /// ([`MAX_MOMENT`]) at the deepest subdivision allowed.
+    DepthExceeded {
+        /// The subdivision depth reached.
+        depth: u32,
+        /// Roots counted in that sub-rectangle.
+        counted: usize,
+    },
+}
+
+impl Certificate {
+    /// Whether the root set is certified.
+    pub fn is_certified(&self) -> bool {
+        *self == Certificate::Certified
+    }
+
+    /// The status name used in output files: `certified`,
+    /// `contour_refused`, `count_mismatch`, `depth_exceeded`.
+    pub fn status(&self) -> &'static str {
+        match self {
+            Certificate::Certified => "certified",
+            Certificate::ContourRefused { .. } => "contour_refused",
+            Certificate::CountMismatch { .. } => "count_mismatch",
+            Certificate::DepthExceeded { .. } => "depth_exceeded",
+        }
+    }
+
+    /// The reason in words, for people.
+    pub fn reason(&self) -> String {
+        match self {
+            Certificate::Certified => {
+                "argument-principle count established and every counted root found".to_owned()
+            }
+            Certificate::ContourRefused { reason } => format!("no contour could be integrated: {reason}"),
+            Certificate::CountMismatch { counted, found } => format!(
+                "a rectangle counted {counted} root(s) by the argument principle but {found} were found, \
+                 and no split gave consistent counts"
+            ),
+            Certificate::DepthExceeded { depth, counted } => format!(
+                "a sub-rectangle still held {counted} roots (more than the {MAX_MOMENT} the moments locate) \
+                 after {depth} subdivisions"
+            ),
+        }
+    }
+}
+
 /// The roots of one rectangle.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RootSet {
     /// The rectangle asked for.
     pub region: Region,
     /// Roots owned by the region ([`Region::owns`]), sorted by σ, largest
-    /// first; a root of multiplicity m appears m times.
+    /// first; a root of multiplicity m appears m times. All of them when the
+    /// set is certified; otherwise the roots found before the solve gave up
+    /// (each a converged Newton root, but the list may be incomplete).
     pub roots: Vec<Complex64>,
-    /// Number of roots in the region by the argument principle: equals
-    /// `roots.len()` when certified.
-    pub count: usize,
-    /// Whether the count is certified and every counted root was found.
-    pub certified: bool,
+    /// Number of roots in the region by the argument principle; None when no
+    /// contour could be integrated. Counted on the (possibly moved)
+    /// contour and reduced by the roots found outside the region, so it
+    /// equals `roots.len()` when certified.
+    pub count: Option<usize>,
+    /// Whether, and why not, the count is certified and all roots found.
+    pub certificate: Certificate,
     /// Work done.
     pub stats: SolveStats,
+}
+
+impl RootSet {
+    /// Whether the count is certified and every counted root was found.
+    pub fn certified(&self) -> bool {
+        self.certificate.is_certified()
+    }
 }
 
 /// Outward moves tried, as fractions of the rectangle's smaller side, when a
@@ -128,7 +208,7 @@ pub fn find_roots_sharing<F: LogDerivative + ?Sized>(
 ) -> (RootSet, Vec<EdgeQuadrature>) {
     let mut stats = SolveStats::default();
     let side = region.width().min(region.height());
-    let mut outcome = None;
+    let mut outcome = Err(ContourFailure::NotInteger { value: Complex64::default() });
     let mut edges = Vec::new();
     let mut contour = *region;
     for attempt in 0..=OUTWARD_MOVES.len() {
@@ -145,31 +225,39 @@ pub fn find_roots_sharing<F: LogDerivative + ?Sized>(
                 if attempt == 0 {
                     edges = own;
                 }
-                outcome = Some(ints);
+                outcome = Ok(ints);
                 break;
             }
-            Err(failure) if attempt < OUTWARD_MOVES.len() => {
-                stats.contour_moves += 1;
-                contour = failure.edge().map_or_else(
-                    || contour.grown(OUTWARD_MOVES[attempt] * side),
-                    |edge| contour.with_edge_moved(edge, OUTWARD_MOVES[attempt] * side),
-                );
+            Err(failure) => {
+                if attempt < OUTWARD_MOVES.len() {
+                    stats.contour_moves += 1;
+                    contour = failure.edge().map_or_else(
+                        || contour.grown(OUTWARD_MOVES[attempt] * side),
+                        |edge| contour.with_edge_moved(edge, OUTWARD_MOVES[attempt] * side),
+                    );
+                }
+                outcome = Err(failure);
             }
-            Err(_) => {}
         }
     }
-    let Some(ints) = outcome else {
-        return (RootSet { region: *region, roots: Vec::new(), count: 0, certified: false, stats }, edges);
+    let ints = match outcome {
+        Ok(ints) => ints,
+        Err(reason) => {
+            let certificate = Certificate::ContourRefused { reason };
+            return (RootSet { region: *region, roots: Vec::new(), count: None, certificate, stats }, edges);
+        }
     };
     let mut solver = Solver { f, options, stats: &mut stats };
-    let (mut roots, certified) = match solver.solve_cell(&ints, hints, 0) {
-        Some(roots) => (roots, true),
-        None => (Vec::new(), false),
-    };
+    let outcome = solver.solve_cell(&ints, hints, 0);
+    let mut roots = outcome.roots;
+    // The contour may have been moved outwards: only the region's own roots
+    // count, and the count shrinks by the roots found beyond the region.
+    let inside = roots.len();
     roots.retain(|&r| region.owns(r));
+    let count = ints.count - (inside - roots.len()).min(ints.count);
     sort_roots(&mut roots);
-    let count = roots.len();
-    (RootSet { region: *region, roots, count, certified, stats }, edges)
+    let certificate = outcome.failure.unwrap_or(Certificate::Certified);
+    (RootSet { region: *region, roots, count: Some(count), certificate, stats }, edges)
 }
 
 /// Sorts by σ, largest first, then by Im s.
@@ -183,42 +271,63 @@ struct Solver<'a, F: ?Sized> {
     stats: &'a mut SolveStats,
 }
 
+/// What solving one (sub-)rectangle gave: the roots found, and the reason
+/// the rectangle could not be certified, if it could not.
+struct CellOutcome {
+    roots: Vec<Complex64>,
+    failure: Option<Certificate>,
+}
+
 impl<F: LogDerivative + ?Sized> Solver<'_, F> {
-    /// All roots inside `ints.contour`, or None if they cannot be certified.
-    fn solve_cell(
-        &mut self,
-        ints: &ContourIntegrals,
-        hints: &[Complex64],
-        depth: u32,
-    ) -> Option<Vec<Complex64>> {
+    /// All roots inside `ints.contour`, certified, or those found before the
+    /// reason it could not be.
+    fn solve_cell(&mut self, ints: &ContourIntegrals, hints: &[Complex64], depth: u32) -> CellOutcome {
         if ints.count == 0 {
-            return Some(Vec::new());
+            return CellOutcome { roots: Vec::new(), failure: None };
         }
+        let mut found = Vec::new();
         if ints.count <= MAX_MOMENT {
             let inside: Vec<Complex64> =
                 hints.iter().copied().filter(|&h| ints.contour.contains(h)).collect();
-            if let Some(roots) = self.locate(ints, &inside) {
-                return Some(roots);
+            match self.locate(ints, &inside) {
+                Ok(roots) => return CellOutcome { roots, failure: None },
+                Err(partial) => found = partial,
             }
         }
+        let give_up = |found: Vec<Complex64>| {
+            let failure = if ints.count > MAX_MOMENT {
+                Certificate::DepthExceeded { depth, counted: ints.count }
+            } else {
+                Certificate::CountMismatch { counted: ints.count, found: found.len() }
+            };
+            CellOutcome { roots: found, failure: Some(failure) }
+        };
         if depth >= self.options.max_depth {
-            return None;
+            return give_up(found);
         }
-        self.subdivide(ints, hints, depth)
+        self.subdivide(ints, hints, depth).unwrap_or_else(|| give_up(found))
     }
 
-    /// Seeds, polishing and the certificate for one contour.
-    fn locate(&mut self, ints: &ContourIntegrals, hints: &[Complex64]) -> Option<Vec<Complex64>> {
+    /// Seeds, polishing and the certificate for one contour: the roots, or
+    /// the roots found when they do not satisfy the certificate.
+    fn locate(
+        &mut self,
+        ints: &ContourIntegrals,
+        hints: &[Complex64],
+    ) -> Result<Vec<Complex64>, Vec<Complex64>> {
         let mut found: Vec<Complex64> = Vec::with_capacity(ints.count);
         // Newton may wander a little outside the contour before it settles.
         let allowed = ints.contour.grown(0.25 * ints.scale);
         self.polish(ints, hints, &allowed, &mut found);
         if found.len() < ints.count {
-            let seeds = moment_seeds(ints)?;
+            let Some(seeds) = moment_seeds(ints) else { return Err(found) };
             self.polish(ints, &seeds, &allowed, &mut found);
         }
-        (found.len() == ints.count && power_sums_match(ints, &found, self.options.power_sum_tolerance))
-            .then_some(found)
+        if found.len() == ints.count && power_sums_match(ints, &found, self.options.power_sum_tolerance) {
+            Ok(found)
+        } else {
+            Err(found)
+        }
     }
 
     fn polish(
@@ -241,12 +350,9 @@ impl<F: LogDerivative + ?Sized> Solver<'_, F> {
         }
     }
 
-    fn subdivide(
-        &mut self,
-        ints: &ContourIntegrals,
-        hints: &[Complex64],
-        depth: u32,
-    ) -> Option<Vec<Complex64>> {
+    /// Splits the rectangle into two with consistent counts and solves both;
+    /// None when no split position gives consistent counts.
+    fn subdivide(&mut self, ints: &ContourIntegrals, hints: &[Complex64], depth: u32) -> Option<CellOutcome> {
         for fraction in SPLIT_FRACTIONS {
             let (a, b) = ints.contour.split(fraction);
             let evaluations = &mut self.stats.contour_evaluations;
@@ -264,9 +370,14 @@ impl<F: LogDerivative + ?Sized> Solver<'_, F> {
                 continue;
             }
             self.stats.subdivisions += 1;
-            let mut roots = self.solve_cell(&ia, hints, depth + 1)?;
-            roots.extend(self.solve_cell(&ib, hints, depth + 1)?);
-            return Some(roots);
+            let mut first = self.solve_cell(&ia, hints, depth + 1);
+            if first.failure.is_some() {
+                return Some(first);
+            }
+            let second = self.solve_cell(&ib, hints, depth + 1);
+            first.roots.extend(second.roots);
+            first.failure = second.failure;
+            return Some(first);
         }
         None
     }
@@ -359,8 +470,8 @@ mod tests {
         let roots = vec![c(0.1, 0.2), c(-0.3, -0.1), c(0.35, 0.4), c(0.0, 0.0), c(2.0, 0.0)];
         let region = Region::new(-0.5, 0.5, -0.5, 0.5).unwrap();
         let set = find_roots(&Poly(roots.clone()), &region, &[], &RootOptions::default());
-        assert!(set.certified);
-        assert_eq!(set.count, 4);
+        assert!(set.certified());
+        assert_eq!(set.count, Some(4));
         for r in &roots[..4] {
             assert!(set.roots.iter().any(|z| (z - r).norm() < 1e-12), "{r} in {:?}", set.roots);
         }
@@ -371,7 +482,7 @@ mod tests {
         let roots = vec![c(0.001, 0.0), c(0.001 + 1e-7, 1e-8), c(0.3, 0.2)];
         let region = Region::new(-0.5, 0.5, -0.5, 0.5).unwrap();
         let set = find_roots(&Poly(roots.clone()), &region, &[], &RootOptions::default());
-        assert!(set.certified, "{set:?}");
+        assert!(set.certified(), "{set:?}");
         assert_eq!(set.roots.len(), 3);
         for r in &roots {
             assert!(set.roots.iter().any(|z| (z - r).norm() < 1e-11), "{r} in {:?}", set.roots);
@@ -384,8 +495,8 @@ mod tests {
             (0..11).map(|k| c(-0.45 + 0.09 * k as f64, 0.03 * k as f64 - 0.2)).collect();
         let region = Region::new(-0.5, 0.5, -0.5, 0.5).unwrap();
         let set = find_roots(&Poly(roots.clone()), &region, &[], &RootOptions::default());
-        assert!(set.certified, "{set:?}");
-        assert_eq!(set.count, 11);
+        assert!(set.certified(), "{set:?}");
+        assert_eq!(set.count, Some(11));
         assert!(set.stats.subdivisions >= 1);
     }
 
@@ -399,9 +510,9 @@ mod tests {
             contour::integrate(&Poly(roots.clone()), &region, &ContourOptions::default(), &mut n).is_err()
         );
         let set = find_roots(&Poly(roots.clone()), &region, &[], &RootOptions::default());
-        assert!(set.certified, "{set:?}");
+        assert!(set.certified(), "{set:?}");
         assert!(set.stats.contour_moves >= 1);
-        assert_eq!(set.count, 2, "{:?}", set.roots);
+        assert_eq!(set.count, Some(2), "{:?}", set.roots);
         assert!(set.roots.iter().all(|z| z.im < 0.5));
     }
 

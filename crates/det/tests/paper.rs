@@ -2,6 +2,9 @@
 //! NumPy implementation (dense LU of A(s), Gauss–Legendre contour moments,
 //! Newton polishing) for cases the paper does not give.
 
+mod common;
+
+use common::winding_number;
 use judder_det::{Branch, CharacteristicMatrix, DEFAULT_SIGMA_RANGE, RootOptions, solve_strip};
 use judder_model::{MechanicalParams, ThermalRates};
 use num_complex::Complex64;
@@ -23,8 +26,10 @@ fn phase_gap(a: f64, b: f64) -> f64 {
 fn table_4_complex_mode_at_41_39_hz() {
     let m = matrix(&MechanicalParams::paper(), 41.39);
     let strip = solve_strip(&m, 10, DEFAULT_SIGMA_RANGE, &[], &RootOptions::default()).unwrap();
-    assert!(strip.certified);
-    assert_eq!(strip.count, strip.roots.len());
+    assert!(strip.certified());
+    // Two thermal roots and the damped 400 Hz mode (NumPy reference: 3).
+    assert_eq!(strip.count, Some(3));
+    assert_eq!(strip.roots.len(), 3);
     let top = strip.rightmost().unwrap();
     assert_eq!(top.branch, Branch::AntiPhase);
     assert!(top.growth_per_s > 0.0);
@@ -56,8 +61,11 @@ fn every_strip_has_one_root_of_each_thermal_branch() {
         let m = matrix(&MechanicalParams::paper(), speed);
         for n in 1..=30 {
             let strip = solve_strip(&m, n, DEFAULT_SIGMA_RANGE, &[], &options).unwrap();
-            assert!(strip.certified, "{speed} Hz, N = {n}");
-            assert_eq!(strip.count, strip.roots.len());
+            assert!(strip.certified(), "{speed} Hz, N = {n}");
+            // The count against an independent winding number of arg det A.
+            let winding = winding_number(&m, &strip.region).expect("no root near the strip's edges");
+            assert_eq!(strip.count, Some(winding as usize), "{speed} Hz, N = {n}");
+            assert_eq!(strip.roots.len(), winding as usize, "{speed} Hz, N = {n}");
             let count = |b| strip.roots.iter().filter(|r| r.branch == b).count();
             assert_eq!(count(Branch::InPhase), 1, "{speed} Hz, N = {n}: {:?}", strip.roots);
             assert_eq!(count(Branch::AntiPhase), 1, "{speed} Hz, N = {n}: {:?}", strip.roots);
@@ -95,8 +103,9 @@ fn thermal_pair_closer_than_1e_4() {
         params.v = v;
         let m = matrix(&params, 10.0);
         let strip = solve_strip(&m, 1, DEFAULT_SIGMA_RANGE, &[], &RootOptions::default()).unwrap();
-        assert!(strip.certified, "v = {v}");
-        assert_eq!(strip.count, 2);
+        assert!(strip.certified(), "v = {v}");
+        assert_eq!(strip.count, Some(2));
+        assert_eq!(strip.roots.len(), 2);
         let gap = (strip.roots[0].s - strip.roots[1].s).norm();
         assert!(gap < 1e-4, "gap {gap}");
         for (got, want) in strip.roots.iter().zip(reference) {
@@ -127,7 +136,7 @@ fn hints_give_the_same_roots() {
     let cold = solve_strip(&m, 10, DEFAULT_SIGMA_RANGE, &[], &options).unwrap();
     let hints: Vec<Complex64> = cold.roots.iter().map(|r| r.s + Complex64::new(1e-6, -1e-6)).collect();
     let warm = solve_strip(&m, 10, DEFAULT_SIGMA_RANGE, &hints, &options).unwrap();
-    assert!(warm.certified);
+    assert!(warm.certified());
     for (a, b) in cold.roots.iter().zip(&warm.roots) {
         assert!((a.s - b.s).norm() < 1e-12);
         assert_eq!(a.branch, b.branch);

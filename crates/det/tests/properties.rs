@@ -1,6 +1,9 @@
 //! Property tests: the analytic derivative against finite differences, the
 //! argument-principle count against the roots found, asymmetric pads.
 
+mod common;
+
+use common::winding_number;
 use judder_det::{CharacteristicMatrix, Region, RootOptions, find_roots};
 use judder_model::{MechanicalParams, ThermalRates};
 use num_complex::Complex64;
@@ -48,22 +51,27 @@ proptest! {
         prop_assert!((lu - analytic).norm() <= 1e-8 * analytic.norm().max(1.0));
     }
 
-    /// On random rectangles the argument-principle count equals the number of
-    /// roots found, and every root found is a root.
+    /// On random rectangles around the thermal pair of a strip (crossing
+    /// Im s = N near σ = 0, where every strip has its two thermal roots) the
+    /// argument-principle count equals an independent winding number of
+    /// arg det A, every counted root is found, and every root found is a
+    /// root.
     #[test]
     fn count_matches_roots_on_random_rectangles(
         (p, rates) in params(),
         speed in 10.0f64..100.0,
-        lo in -0.6f64..0.2,
-        width in 0.05f64..0.8,
-        im_lo in 0.3f64..25.0,
-        height in 0.05f64..2.5,
+        n in 1u32..25,
+        sigma_lo in 0.01f64..0.6,
+        sigma_hi in 0.02f64..0.5,
+        below in 0.05f64..1.2,
+        above in 0.05f64..1.2,
     ) {
         let m = CharacteristicMatrix::new(&p, speed, rates).unwrap();
-        let region = Region::new(lo, lo + width, im_lo, im_lo + height).unwrap();
+        let centre = f64::from(n);
+        let region = Region::new(-sigma_lo, sigma_hi, centre - below, centre + above).unwrap();
         let set = find_roots(&m, &region, &[], &RootOptions::default());
-        prop_assert!(set.certified, "{region:?}: {set:?}");
-        prop_assert_eq!(set.count, set.roots.len());
+        prop_assert!(set.certified(), "{region:?}: {set:?}");
+        prop_assert!(set.roots.len() >= 2, "the thermal pair of strip {n} is inside: {set:?}");
         for &r in &set.roots {
             prop_assert!(region.owns(r));
             let (_, pivot_ratio) = m.null_vector(r);
@@ -72,33 +80,8 @@ proptest! {
         // An independent count: the winding of arg det A along the boundary,
         // sampled densely (no log-derivative quadrature involved).
         if let Some(winding) = winding_number(&m, &region) {
-            let on_closed = set.roots.len();
-            prop_assert_eq!(winding, on_closed as i64, "{:?}", set.roots);
+            prop_assert_eq!(set.count, Some(winding as usize), "{:?}", set.roots);
+            prop_assert_eq!(set.roots.len(), winding as usize, "{:?}", set.roots);
         }
     }
-}
-
-/// Winding number of det A around the rectangle from 4000 samples of its
-/// phase per edge; None when a step of the phase is too large to unwrap
-/// safely (a root very close to the boundary).
-fn winding_number(m: &CharacteristicMatrix, region: &Region) -> Option<i64> {
-    let corners = region.corners();
-    let samples = 4000;
-    let mut total = 0.0;
-    let mut previous = m.evaluate(corners[0]).ln_det.im;
-    for k in 0..4 {
-        let (a, b) = (corners[k], corners[(k + 1) % 4]);
-        for j in 1..=samples {
-            let z = a + (b - a) * (j as f64 / samples as f64);
-            let phase = m.evaluate(z).ln_det.im;
-            let mut step = phase - previous;
-            step -= std::f64::consts::TAU * (step / std::f64::consts::TAU).round();
-            if step.abs() > 1.0 {
-                return None;
-            }
-            total += step;
-            previous = phase;
-        }
-    }
-    Some((total / std::f64::consts::TAU).round() as i64)
 }

@@ -22,6 +22,14 @@ pub enum IoError {
         /// Why.
         source: std::io::Error,
     },
+    /// The file is larger than the reader accepts.
+    #[error("{path} is larger than {limit} bytes; is it the right file?")]
+    TooLarge {
+        /// The file.
+        path: PathBuf,
+        /// The cap, bytes.
+        limit: u64,
+    },
     /// The file is not valid JSON of the expected shape.
     #[error("{origin}: {message}")]
     Parse {

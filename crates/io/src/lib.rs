@@ -1,14 +1,18 @@
-//! File formats of judder, kept at the edge (the numerical crates take plain
-//! structs): parameter files, atomic file writes, and the number format used
-//! in every CSV and table.
+//! The file system at the edge of judder (the numerical crates take plain
+//! structs): parameter files, atomic file writes, reads with a size cap, and
+//! the number format of tables.
 
 mod atomic;
 mod error;
 mod params_file;
+mod read;
 
 pub use atomic::{atomic_write, atomic_write_unsynced, atomic_write_with};
 pub use error::IoError;
-pub use params_file::{ParamsDocument, load_params, params_from_json, params_from_value};
+pub use params_file::{
+    MAX_PARAMS_BYTES, ParamsDocument, document_from_json, load_document, load_params, params_from_json,
+};
+pub use read::{LineCapped, MAX_LINE_BYTES, read_capped, read_text_capped};
 
 /// Shortest text that reads back as exactly `x` (Rust's `{:?}` for f64:
 /// round-trip, with an exponent for very small or large magnitudes).

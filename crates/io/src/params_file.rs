@@ -1,124 +1,71 @@
 //! Parameter files: `{"mechanical": {"m1": 2.2, ...}, "thermal": {"mu": 0.3, ...}}`.
 //!
-//! Keys are the symbols of MODEL.md §2; every key is optional (the paper's
-//! value otherwise) and an unknown key is an error. Units are those of the
-//! tables, except c, which is in J/(kg·K) like every other SI value here.
+//! The keys of each section are the names of the parameter registry
+//! ([`judder_model::ParamKey`]); every key is optional (the paper's value
+//! otherwise). Objects only where objects belong, numbers only where numbers
+//! belong; an unknown or repeated key is an error. Units are SI (c in
+//! J/(kg·K)). `thermal.kappa` is derived (λ/(ρc)) and, when given, only
+//! checked.
 
+use std::fmt;
 use std::path::Path;
 
-use judder_model::{MechanicalParams, ParamError, Params, ThermalParams};
-use serde::{Deserialize, Serialize};
+use judder_model::{DIFFUSIVITY, Group, ParamError, ParamKey, Params};
+use serde::de::{self, DeserializeSeed, MapAccess, Visitor};
+use serde::ser::SerializeMap;
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use crate::IoError;
 
-/// A parameter file, or the resolved parameters written back out.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// Largest parameter file read, bytes.
+pub const MAX_PARAMS_BYTES: u64 = 1 << 20;
+
+/// A parameter file, or the resolved parameters written back out: the keys
+/// given, in registry order, and κ when given.
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct ParamsDocument {
-    /// Table 2 overrides.
-    #[serde(default)]
-    pub mechanical: MechanicalDocument,
-    /// Table 1 overrides.
-    #[serde(default)]
-    pub thermal: ThermalDocument,
-}
-
-macro_rules! document {
-    ($(#[$meta:meta])* $name:ident for $target:ty { $($field:ident $(as $key:literal)? => $target_field:ident : $ty:ty, $doc:literal;)* }) => {
-        $(#[$meta])*
-        #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-        #[serde(deny_unknown_fields)]
-        pub struct $name {
-            $(
-                #[doc = $doc]
-                $(#[serde(rename = $key)])?
-                #[serde(default, skip_serializing_if = "Option::is_none")]
-                pub $field: Option<$ty>,
-            )*
-        }
-
-        impl $name {
-            /// `base` with every given key applied.
-            pub fn apply(&self, base: &$target) -> $target {
-                let mut out = *base;
-                $( if let Some(v) = self.$field { out.$target_field = v; } )*
-                out
-            }
-
-            /// Every key set to the value in `p`.
-            pub fn full(p: &$target) -> Self {
-                Self { $( $field: Some(p.$target_field), )* }
-            }
-        }
-    };
-}
-
-document!(
-    /// Mechanical keys (Table 2): masses kg, stiffnesses N/m, damping N·s/m, v m/(N·rev).
-    MechanicalDocument for MechanicalParams {
-        m1 => m1: f64, "Inner caliper mass m1, kg.";
-        m2 => m2: f64, "Outer caliper mass m2, kg.";
-        m3 => m3: f64, "Disc mass m3, kg.";
-        k1 => k1: f64, "Support stiffness k1, N/m.";
-        k2 => k2: f64, "Bridge stiffness k2, N/m.";
-        k3 => k3: f64, "Disc stiffness k3, N/m.";
-        ki => ki: f64, "Inner contact stiffness ki, N/m.";
-        ko => ko: f64, "Outer contact stiffness ko, N/m.";
-        c1 => c1: f64, "Support damping c1, N·s/m.";
-        c2 => c2: f64, "Bridge damping c2, N·s/m.";
-        c3 => c3: f64, "Disc damping c3, N·s/m.";
-        ci => ci: f64, "Inner contact damping ci, N·s/m.";
-        co => co: f64, "Outer contact damping co, N·s/m.";
-        v => v: f64, "Thermal expansion per force and revolution v, m/(N·rev).";
-    }
-);
-
-document!(
-    /// Thermal keys (Table 1), SI units (c in J/(kg·K)).
-    ThermalDocumentValues for ThermalParams {
-        mu => mu: f64, "Friction coefficient μ.";
-        force as "F" => pad_force: f64, "Pad force F, N.";
-        r => friction_radius: f64, "Friction radius r, m.";
-        lambda => conductivity: f64, "Disc conductivity λ, W/(m·K).";
-        rho => density: f64, "Disc density ρ, kg/m³.";
-        c => specific_heat: f64, "Disc specific heat c, J/(kg·K).";
-        t_inf as "T_inf" => ambient_temperature: f64, "Ambient temperature T∞, K.";
-        area as "A" => pad_area: f64, "Pad area A, m².";
-        nu0 => air_viscosity: f64, "Kinematic viscosity of air ν0, m²/s.";
-        lambda0 => air_conductivity: f64, "Conductivity of air λ0, W/(m·K).";
-        f_pr => convection_coefficient: f64, "Convection coefficient f(Pr).";
-        eps => emissivity: f64, "Emissivity ε.";
-        sigma_sb => stefan_boltzmann: f64, "Stefan–Boltzmann constant, W/(m²·K⁴).";
-        t_w as "T_w" => wall_temperature: f64, "Wall temperature Tw, K.";
-        h as "H" => thickness: f64, "Disc thickness H, m.";
-        a => expansion_coefficient: f64, "Thermal expansion coefficient a, 1/K.";
-        n_elements => n_elements: usize, "Elements through the thickness n.";
-    }
-);
-
-/// Thermal keys plus `kappa`, which is derived (λ/(ρc)) and only checked.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ThermalDocument {
-    /// The independent thermal parameters.
-    #[serde(flatten)]
-    pub values: ThermalDocumentValues,
+    /// Mechanical and thermal keys given, sorted by [`ParamKey`], unique.
+    values: Vec<(ParamKey, f64)>,
     /// Diffusivity κ, m²/s: derived from λ/(ρc); when given it must agree
     /// within 1 % (Table 1 lists 6.30e-6 for 6.29e-6).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub kappa: Option<f64>,
+    kappa: Option<f64>,
 }
 
 impl ParamsDocument {
+    /// The value given for `key`, if any.
+    pub fn get(&self, key: ParamKey) -> Option<f64> {
+        self.values.iter().find(|(k, _)| *k == key).map(|&(_, v)| v)
+    }
+
+    /// Sets `key` (a mechanical or thermal parameter) to `value`, replacing
+    /// any value given before. The value is checked when the document is
+    /// resolved.
+    pub fn set(&mut self, key: ParamKey, value: f64) {
+        debug_assert_ne!(key.group(), Group::Rates, "rates are not parameter-file keys");
+        match self.values.binary_search_by_key(&key, |&(k, _)| k) {
+            Ok(i) => self.values[i].1 = value,
+            Err(i) => self.values.insert(i, (key, value)),
+        }
+    }
+
+    /// The keys given, in registry order.
+    pub fn values(&self) -> impl Iterator<Item = (ParamKey, f64)> + '_ {
+        self.values.iter().copied()
+    }
+
+    /// κ as given, if it was.
+    pub fn kappa(&self) -> Option<f64> {
+        self.kappa
+    }
+
     /// The paper's parameters with this document's keys applied, validated.
     pub fn resolve(&self) -> Result<Params, ParamError> {
-        let paper = Params::paper();
-        let params = Params {
-            mechanical: self.mechanical.apply(&paper.mechanical),
-            thermal: self.thermal.values.apply(&paper.thermal),
-        };
+        let mut params = Params::paper();
+        for &(key, value) in &self.values {
+            key.set_param(&mut params, value)?;
+        }
         params.validate()?;
-        if let Some(given) = self.thermal.kappa {
+        if let Some(given) = self.kappa {
             let derived = params.thermal.diffusivity();
             if !given.is_finite() || (given - derived).abs() > 0.01 * derived {
                 return Err(ParamError::InconsistentDiffusivity { given, derived });
@@ -129,35 +76,163 @@ impl ParamsDocument {
 
     /// Every key of `params`, with the derived κ, for output files.
     pub fn full(params: &Params) -> Self {
-        Self {
-            mechanical: MechanicalDocument::full(&params.mechanical),
-            thermal: ThermalDocument {
-                values: ThermalDocumentValues::full(&params.thermal),
-                kappa: Some(params.thermal.diffusivity()),
-            },
-        }
+        let values = ParamKey::ALL.iter().filter_map(|&k| k.of_params(params).map(|v| (k, v))).collect();
+        Self { values, kappa: Some(params.thermal.diffusivity()) }
     }
+}
+
+/// One section of a document, for serialisation.
+struct Section<'a> {
+    doc: &'a ParamsDocument,
+    group: Group,
+}
+
+impl Serialize for Section<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut map = s.serialize_map(None)?;
+        for (key, value) in self.doc.values().filter(|(k, _)| k.group() == self.group) {
+            if key.is_integer() {
+                map.serialize_entry(key.info().name, &(value as u64))?;
+            } else {
+                map.serialize_entry(key.info().name, &value)?;
+            }
+        }
+        if self.group == Group::Thermal
+            && let Some(kappa) = self.doc.kappa
+        {
+            map.serialize_entry(DIFFUSIVITY.name, &kappa)?;
+        }
+        map.end()
+    }
+}
+
+impl Serialize for ParamsDocument {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut map = s.serialize_map(Some(2))?;
+        for group in [Group::Mechanical, Group::Thermal] {
+            map.serialize_entry(group.name(), &Section { doc: self, group })?;
+        }
+        map.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for ParamsDocument {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_map(DocumentVisitor)
+    }
+}
+
+struct DocumentVisitor;
+
+impl<'de> Visitor<'de> for DocumentVisitor {
+    type Value = ParamsDocument;
+
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("an object {\"mechanical\": {...}, \"thermal\": {...}}")
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<ParamsDocument, A::Error> {
+        let mut doc = ParamsDocument::default();
+        let mut seen: Vec<Group> = Vec::new();
+        while let Some(name) = map.next_key::<String>()? {
+            let group = match name.as_str() {
+                "mechanical" => Group::Mechanical,
+                "thermal" => Group::Thermal,
+                other => {
+                    return Err(de::Error::custom(format!(
+                        "unknown section `{other}` (a parameter file has `mechanical` and `thermal`)"
+                    )));
+                }
+            };
+            if seen.contains(&group) {
+                return Err(de::Error::custom(format!("section `{name}` is given twice")));
+            }
+            seen.push(group);
+            map.next_value_seed(SectionSeed { doc: &mut doc, group })?;
+        }
+        Ok(doc)
+    }
+}
+
+struct SectionSeed<'a> {
+    doc: &'a mut ParamsDocument,
+    group: Group,
+}
+
+impl<'de> DeserializeSeed<'de> for SectionSeed<'_> {
+    type Value = ();
+
+    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
+        d.deserialize_map(self)
+    }
+}
+
+impl<'de> Visitor<'de> for SectionSeed<'_> {
+    type Value = ();
+
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        write!(
+            f,
+            "an object of `{}` parameters, e.g. {{\"{}\": 1.0}}",
+            self.group.name(),
+            example(self.group)
+        )
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<(), A::Error> {
+        let group = self.group;
+        while let Some(name) = map.next_key::<String>()? {
+            let value: f64 = map.next_value()?;
+            if group == Group::Thermal && name == DIFFUSIVITY.name {
+                if self.doc.kappa.replace(value).is_some() {
+                    return Err(de::Error::custom("key `thermal.kappa` is given twice"));
+                }
+                continue;
+            }
+            let Some(key) = ParamKey::in_section(group, &name) else {
+                let known: Vec<&str> = ParamKey::in_group(group).map(|k| k.info().name).collect();
+                return Err(de::Error::custom(format!(
+                    "unknown key `{name}` in `{}` (known: {})",
+                    group.name(),
+                    known.join(", ")
+                )));
+            };
+            if self.doc.get(key).is_some() {
+                return Err(de::Error::custom(format!("key `{}` is given twice", key.info().key)));
+            }
+            self.doc.set(key, value);
+        }
+        Ok(())
+    }
+}
+
+fn example(group: Group) -> &'static str {
+    ParamKey::in_group(group).next().map_or("", |k| k.info().name)
 }
 
 /// Parses a parameter document from JSON text; `origin` names it in errors.
 pub fn params_from_json(text: &str, origin: &str) -> Result<Params, IoError> {
-    let doc: ParamsDocument = serde_json::from_str(text)
-        .map_err(|e| IoError::Parse { origin: origin.to_owned(), message: e.to_string() })?;
-    doc.resolve().map_err(|source| IoError::Param { origin: origin.to_owned(), source })
+    document_from_json(text, origin)?
+        .resolve()
+        .map_err(|source| IoError::Param { origin: origin.to_owned(), source })
 }
 
-/// Resolves an already parsed JSON value (e.g. the `params` of a sweep file).
-pub fn params_from_value(value: &serde_json::Value, origin: &str) -> Result<Params, IoError> {
-    let doc = ParamsDocument::deserialize(value)
-        .map_err(|e| IoError::Parse { origin: origin.to_owned(), message: e.to_string() })?;
-    doc.resolve().map_err(|source| IoError::Param { origin: origin.to_owned(), source })
+/// Parses a parameter document from JSON text without resolving it.
+pub fn document_from_json(text: &str, origin: &str) -> Result<ParamsDocument, IoError> {
+    serde_json::from_str(text)
+        .map_err(|e| IoError::Parse { origin: origin.to_owned(), message: e.to_string() })
+}
+
+/// Reads a parameter file (at most [`MAX_PARAMS_BYTES`]) without resolving it.
+pub fn load_document(path: &Path) -> Result<ParamsDocument, IoError> {
+    let text = crate::read_text_capped(path, MAX_PARAMS_BYTES)?;
+    document_from_json(&text, &path.display().to_string())
 }
 
 /// Reads and resolves a parameter file.
 pub fn load_params(path: &Path) -> Result<Params, IoError> {
-    let text =
-        std::fs::read_to_string(path).map_err(|source| IoError::Read { path: path.to_owned(), source })?;
-    params_from_json(&text, &path.display().to_string())
+    let origin = path.display().to_string();
+    load_document(path)?.resolve().map_err(|source| IoError::Param { origin, source })
 }
 
 #[cfg(test)]
@@ -183,6 +258,7 @@ mod tests {
         assert_eq!(p.thermal.ambient_temperature, 300.0);
         assert_eq!(p.thermal.n_elements, 101);
         let text = serde_json::to_string(&ParamsDocument::full(&p)).unwrap();
+        assert!(text.contains("\"n_elements\":101,"), "{text}");
         assert_eq!(params_from_json(&text, "t").unwrap(), p);
     }
 
@@ -196,15 +272,28 @@ mod tests {
     }
 
     #[test]
+    fn duplicates_arrays_and_non_numbers_are_refused() {
+        for (text, needle) in [
+            (r#"{"mechanical": {"m1": 2, "m1": 3}}"#, "given twice"),
+            (r#"{"mechanical": {}, "mechanical": {}}"#, "given twice"),
+            (r#"{"thermal": {"kappa": 6.3e-6, "kappa": 6.3e-6}}"#, "given twice"),
+            (r#"{"mechanical": [1, 2]}"#, "object"),
+            (r#"[1, 2]"#, "object"),
+            (r#"{"mechanical": {"m1": "heavy"}}"#, "invalid type"),
+            (r#"{"mechanical": {"m1": [2.2]}}"#, "invalid type"),
+        ] {
+            let err = params_from_json(text, "p").unwrap_err().to_string();
+            assert!(err.contains(needle), "{text}: {err}");
+        }
+    }
+
+    #[test]
     fn malformed_and_invalid_values_are_errors() {
         assert!(matches!(params_from_json("{", "p"), Err(IoError::Parse { .. })));
-        assert!(matches!(
-            params_from_json(r#"{"mechanical": {"m1": "heavy"}}"#, "p"),
-            Err(IoError::Parse { .. })
-        ));
         let err = params_from_json(r#"{"mechanical": {"m1": -2.2}}"#, "p").unwrap_err();
         assert!(matches!(err, IoError::Param { .. }));
-        assert!(err.to_string().contains("m1"), "{err}");
+        assert!(err.to_string().contains("mechanical.m1"), "{err}");
+        assert!(params_from_json(r#"{"thermal": {"n_elements": 10.5}}"#, "p").is_err());
     }
 
     #[test]
@@ -215,8 +304,10 @@ mod tests {
     }
 
     #[test]
-    fn missing_file_is_a_read_error() {
+    fn missing_and_endless_files_are_read_errors() {
         let err = load_params(Path::new("/no/such/params.json")).unwrap_err();
         assert!(matches!(err, IoError::Read { .. }));
+        let err = load_params(Path::new("/dev/zero")).unwrap_err();
+        assert!(matches!(err, IoError::TooLarge { .. }), "{err}");
     }
 }

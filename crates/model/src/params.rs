@@ -1,4 +1,4 @@
-use crate::ParamError;
+use crate::{Group, ParamError, ParamKey};
 
 /// Mechanical parameters of the 3-degree-of-freedom caliper/disc model
 /// (Table 2 of the paper, MODEL.md §2).
@@ -58,32 +58,13 @@ impl MechanicalParams {
         }
     }
 
-    /// Checks every value: finite; masses and stiffnesses positive; damping
-    /// and the expansion coefficient `v` not negative.
+    /// Checks every value against its rule in the registry ([`ParamKey`]):
+    /// finite; masses and stiffnesses positive; damping and the expansion
+    /// coefficient `v` not negative.
     pub fn validate(&self) -> Result<(), ParamError> {
-        for (name, what, value) in [
-            ("m1", "inner caliper mass", self.m1),
-            ("m2", "outer caliper mass", self.m2),
-            ("m3", "disc mass", self.m3),
-            ("k1", "support stiffness", self.k1),
-            ("k2", "bridge stiffness", self.k2),
-            ("k3", "disc stiffness", self.k3),
-            ("ki", "inner contact stiffness", self.ki),
-            ("ko", "outer contact stiffness", self.ko),
-        ] {
-            positive(name, what, value)?;
-        }
-        for (name, what, value) in [
-            ("c1", "support damping", self.c1),
-            ("c2", "bridge damping", self.c2),
-            ("c3", "disc damping", self.c3),
-            ("ci", "inner contact damping", self.ci),
-            ("co", "outer contact damping", self.co),
-            ("v", "thermal expansion per force and revolution", self.v),
-        ] {
-            non_negative(name, what, value)?;
-        }
-        Ok(())
+        ParamKey::in_group(Group::Mechanical).try_for_each(|k| {
+            k.check(k.of_mechanical(self).expect("a mechanical key has a mechanical value"))
+        })
     }
 }
 
@@ -158,48 +139,12 @@ impl ThermalParams {
         self.conductivity / (self.density * self.specific_heat)
     }
 
-    /// Checks every value: finite; material constants, geometry and loads
-    /// positive; emissivity in [0, 1]; at least 4 elements.
+    /// Checks every value against its rule in the registry ([`ParamKey`]):
+    /// finite; material constants, geometry and loads positive; emissivity
+    /// in [0, 1]; at least 4 elements.
     pub fn validate(&self) -> Result<(), ParamError> {
-        for (name, what, value) in [
-            ("F", "pad force", self.pad_force),
-            ("r", "friction radius", self.friction_radius),
-            ("lambda", "disc conductivity", self.conductivity),
-            ("rho", "disc density", self.density),
-            ("c", "disc specific heat", self.specific_heat),
-            ("T_inf", "ambient temperature", self.ambient_temperature),
-            ("A", "pad area", self.pad_area),
-            ("nu0", "kinematic viscosity of air", self.air_viscosity),
-            ("T_w", "wall temperature", self.wall_temperature),
-            ("H", "disc thickness", self.thickness),
-        ] {
-            positive(name, what, value)?;
-        }
-        for (name, what, value) in [
-            ("mu", "friction coefficient", self.mu),
-            ("lambda0", "conductivity of air", self.air_conductivity),
-            ("f_pr", "convection coefficient", self.convection_coefficient),
-            ("sigma_sb", "Stefan-Boltzmann constant", self.stefan_boltzmann),
-            ("a", "thermal expansion coefficient", self.expansion_coefficient),
-        ] {
-            non_negative(name, what, value)?;
-        }
-        finite("eps", self.emissivity)?;
-        if !(0.0..=1.0).contains(&self.emissivity) {
-            return Err(ParamError::OutOfRange {
-                name: "eps",
-                rule: "between 0 and 1",
-                value: self.emissivity,
-            });
-        }
-        if self.n_elements < 4 {
-            return Err(ParamError::OutOfRange {
-                name: "n_elements",
-                rule: "at least 4 (two ghost nodes and two faces)",
-                value: self.n_elements as f64,
-            });
-        }
-        Ok(())
+        ParamKey::in_group(Group::Thermal)
+            .try_for_each(|k| k.check(k.of_thermal(self).expect("a thermal key has a thermal value")))
     }
 }
 
@@ -222,8 +167,8 @@ impl ThermalRates {
 
     /// Checks that both rates are finite and positive.
     pub fn validate(&self) -> Result<(), ParamError> {
-        positive("alpha", "expansion rate", self.alpha)?;
-        positive("beta", "shrinkage rate", self.beta)
+        ParamKey::in_group(Group::Rates)
+            .try_for_each(|k| k.check(k.of_rates(self).expect("a rate key has a rate value")))
     }
 }
 
@@ -249,20 +194,6 @@ impl Params {
     }
 }
 
-fn finite(name: &'static str, value: f64) -> Result<(), ParamError> {
-    if value.is_finite() { Ok(()) } else { Err(ParamError::NotFinite { name, value }) }
-}
-
-fn positive(name: &'static str, what: &'static str, value: f64) -> Result<(), ParamError> {
-    finite(name, value)?;
-    if value > 0.0 { Ok(()) } else { Err(ParamError::NotPositive { name, what, value }) }
-}
-
-fn non_negative(name: &'static str, what: &'static str, value: f64) -> Result<(), ParamError> {
-    finite(name, value)?;
-    if value >= 0.0 { Ok(()) } else { Err(ParamError::Negative { name, what, value }) }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -285,7 +216,7 @@ mod tests {
         let mut p = MechanicalParams::paper();
         p.m2 = -0.22;
         let err = p.validate().unwrap_err();
-        assert!(matches!(err, ParamError::NotPositive { name: "m2", .. }));
+        assert!(matches!(err, ParamError::Rule { name: "mechanical.m2", .. }));
         assert!(err.to_string().contains("m2"));
     }
 
@@ -293,26 +224,26 @@ mod tests {
     fn negative_damping_and_nan_are_rejected() {
         let mut p = MechanicalParams::paper();
         p.co = -1.0;
-        assert!(matches!(p.validate(), Err(ParamError::Negative { name: "co", .. })));
+        assert!(matches!(p.validate(), Err(ParamError::Rule { name: "mechanical.co", .. })));
         let mut p = MechanicalParams::paper();
         p.k3 = f64::NAN;
-        assert!(matches!(p.validate(), Err(ParamError::NotFinite { name: "k3", .. })));
+        assert!(matches!(p.validate(), Err(ParamError::NotFinite { name: "mechanical.k3", .. })));
         let mut p = MechanicalParams::paper();
         p.c1 = f64::INFINITY;
-        assert!(matches!(p.validate(), Err(ParamError::NotFinite { name: "c1", .. })));
+        assert!(matches!(p.validate(), Err(ParamError::NotFinite { name: "mechanical.c1", .. })));
     }
 
     #[test]
     fn thermal_rules() {
         let mut t = ThermalParams::paper();
         t.conductivity = 0.0;
-        assert!(matches!(t.validate(), Err(ParamError::NotPositive { name: "lambda", .. })));
+        assert!(matches!(t.validate(), Err(ParamError::Rule { name: "thermal.lambda", .. })));
         let mut t = ThermalParams::paper();
         t.n_elements = 3;
-        assert!(matches!(t.validate(), Err(ParamError::OutOfRange { name: "n_elements", .. })));
+        assert!(matches!(t.validate(), Err(ParamError::Rule { name: "thermal.n_elements", .. })));
         let mut t = ThermalParams::paper();
         t.emissivity = 1.5;
-        assert!(matches!(t.validate(), Err(ParamError::OutOfRange { name: "eps", .. })));
+        assert!(matches!(t.validate(), Err(ParamError::Rule { name: "thermal.eps", .. })));
         let rates = ThermalRates { alpha: 0.0, beta: 1.0 };
         assert!(rates.validate().is_err());
     }

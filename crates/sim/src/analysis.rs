@@ -56,6 +56,9 @@ pub struct GrowthFit {
     /// Root-mean-square residual of ln|x1| about the line, dimensionless:
     /// small (≪ 0.01) when one root dominates.
     pub rms_residual: f64,
+    /// ln|x1| of the fitted line at t = 0, ln(m): the line is
+    /// ln|x1| = intercept_ln_m + growth_per_s · t.
+    pub intercept_ln_m: f64,
 }
 
 /// Amplitude spectrum of x1 over the last part of the run: Hann window,
@@ -183,6 +186,7 @@ pub fn growth_fit(run: &Run, window_s: Option<f64>) -> Result<GrowthFit, SimErro
         end_s,
         extrema: points.len(),
         rms_residual: (residual / n).sqrt(),
+        intercept_ln_m: mean_y - slope * mean_t,
     })
 }
 

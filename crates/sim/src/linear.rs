@@ -44,7 +44,7 @@ pub fn rightmost_root(
     let mut certified = true;
     for n in hot_spots {
         let strip = solve_strip(&matrix, n, DEFAULT_SIGMA_RANGE, &[], &options)?;
-        certified &= strip.certified;
+        certified &= strip.certified();
         if let Some(root) = strip.rightmost()
             && best.is_none_or(|(_, b)| root.s.re > b.s.re)
         {

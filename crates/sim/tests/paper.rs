@@ -51,11 +51,9 @@ fn assert_agreement(c: &Case, hot_spots: u32) {
     assert_eq!(root.branch, Branch::AntiPhase);
     let growth = c.analysis.growth.growth_per_s;
     let relative = growth / root.growth_per_s - 1.0;
-    assert!(relative.abs() < 0.005, "growth {growth} vs {} ({relative:e})", root.growth_per_s);
     // Measured: |relative| ≤ 1.3e-6 at all three speeds; guard 1e-4.
     assert!(relative.abs() < 1e-4, "growth {growth} vs {} ({relative:e})", root.growth_per_s);
     let peak = c.analysis.spectrum.peak_frequency_hz;
-    assert!((peak - root.frequency_hz).abs() < 0.05, "peak {peak} vs {}", root.frequency_hz);
     // Measured: within 1e-4 Hz.
     assert!((peak - root.frequency_hz).abs() < 0.005, "peak {peak} vs {}", root.frequency_hz);
     let profile = &c.analysis.profile;
@@ -129,7 +127,6 @@ fn growth_converges_in_steps_per_revolution() {
     };
     let (coarse, fine) = (growth(m), growth(2 * m));
     let change = (coarse / fine - 1.0).abs();
-    assert!(change < 1e-3, "{coarse} vs {fine}");
     assert!(change < 1e-6, "{coarse} vs {fine}: {change:e}");
     // Even at the minimum M the growth is converged.
     let minimum = minimum_steps_per_rev(&params, 41.39).unwrap();

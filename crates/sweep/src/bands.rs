@@ -11,13 +11,18 @@ use std::f64::consts::TAU;
 
 use judder_det::Branch;
 use judder_model::ThermalRates;
+use judder_results::{Band, BandStats, Cell, Interval, Peak};
 use num_complex::Complex64;
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
 
 use crate::SweepDefinition;
-use crate::compute::{Cell, solve_cell};
+use crate::compute::solve_cell;
 use crate::onedim::{brent_zero, golden_max};
+
+/// The root of a cell's thermal branch as a complex number.
+fn root(cell: &Cell, branch: Branch) -> Option<Complex64> {
+    cell.root(branch).map(|[re, im]| Complex64::new(re, im))
+}
 
 /// Band edges are refined until the bracket is below this, Hz; σ at an edge
 /// is then zero to ~1e-12.
@@ -26,56 +31,6 @@ pub const EDGE_TOLERANCE_HZ: f64 = 1e-9;
 pub const PEAK_TOLERANCE_HZ: f64 = 1e-6;
 /// The thermal branches, in output order.
 pub const THERMAL_BRANCHES: [Branch; 2] = [Branch::AntiPhase, Branch::InPhase];
-
-/// A speed interval where the branch is unstable (σ > 0).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Interval {
-    /// Lower critical speed, Hz; None where the interval starts at the grid's
-    /// first speed.
-    pub from_hz: Option<f64>,
-    /// Upper critical speed, Hz; None where it runs to the grid's last speed.
-    pub to_hz: Option<f64>,
-}
-
-/// A maximum of the growth rate σω along a branch.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Peak {
-    /// Rotation speed, Hz.
-    pub speed_hz: f64,
-    /// Growth rate σω, 1/s.
-    pub growth_per_s: f64,
-    /// Judder frequency Im(s)·f, Hz.
-    pub frequency_hz: f64,
-}
-
-/// Bands and peaks of one (hot-spot number, branch).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Band {
-    /// Hot-spot number N.
-    pub hot_spots: u32,
-    /// Branch name: "anti-phase" or "in-phase".
-    pub branch: String,
-    /// Unstable speed intervals, increasing.
-    pub unstable: Vec<Interval>,
-    /// Global maximum of the growth over the grid (refined when interior).
-    pub peak: Option<Peak>,
-    /// Every interior local maximum, refined, increasing in speed.
-    pub peaks: Vec<Peak>,
-}
-
-/// Counts from the band analysis, for the summary.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub struct BandStats {
-    /// Band edges refined to [`EDGE_TOLERANCE_HZ`].
-    pub edges: u64,
-    /// Edges or peaks whose refinement failed (a probe could not be
-    /// certified); these are omitted from bands.json.
-    pub unrefined: u64,
-    /// Grid steps where a branch's root is not the continuation of the
-    /// previous ones even on an 8× finer speed grid (a jump between roots, or
-    /// a swap of the in-/anti-phase character).
-    pub branch_discontinuities: u64,
-}
 
 /// The grid, assembled: `cells[strip][speed]`, strips in the sweep's order.
 pub struct Grid<'a> {
@@ -89,7 +44,7 @@ pub struct Grid<'a> {
 
 impl Grid<'_> {
     fn rates_at(&self, speed: f64) -> ThermalRates {
-        let speeds = &self.def.speeds;
+        let speeds = self.def.speeds();
         if speeds.len() < 2 {
             return self.rates[0];
         }
@@ -113,7 +68,7 @@ impl Grid<'_> {
         let t = (speed - f0) / (f1 - f0);
         let hint = s0 + (s1 - s0) * t;
         let strip = solve_cell(self.def, speed, self.rates_at(speed), n, &[hint]);
-        if !strip.certified {
+        if !strip.certified() {
             return None;
         }
         strip.branch(branch).map(|r| r.s)
@@ -129,9 +84,7 @@ pub fn analyse(grid: &Grid) -> (Vec<Band>, BandStats) {
     let bands = results
         .into_iter()
         .map(|(band, s)| {
-            stats.edges += s.edges;
-            stats.unrefined += s.unrefined;
-            stats.branch_discontinuities += s.branch_discontinuities;
+            stats.add(&s);
             band
         })
         .collect();
@@ -139,9 +92,9 @@ pub fn analyse(grid: &Grid) -> (Vec<Band>, BandStats) {
 }
 
 fn analyse_branch(grid: &Grid, strip: usize, branch: Branch) -> (Band, BandStats) {
-    let n = grid.def.hot_spots[strip];
-    let speeds = &grid.def.speeds;
-    let series: Vec<Option<Complex64>> = grid.cells[strip].iter().map(|c| c.root(branch)).collect();
+    let n = grid.def.hot_spots()[strip];
+    let speeds = grid.def.speeds();
+    let series: Vec<Option<Complex64>> = grid.cells[strip].iter().map(|c| root(c, branch)).collect();
     let mut stats = BandStats::default();
     let growth = |f: f64, s: Complex64| s.re * TAU * f;
 
@@ -175,7 +128,7 @@ fn analyse_branch(grid: &Grid, strip: usize, branch: Branch) -> (Band, BandStats
                 s1.re,
                 EDGE_TOLERANCE_HZ,
             );
-            let Some(edge) = edge else {
+            let Ok(edge) = edge else {
                 stats.unrefined += 1;
                 continue;
             };
@@ -210,13 +163,13 @@ fn analyse_branch(grid: &Grid, strip: usize, branch: Branch) -> (Band, BandStats
             grid.probe(n, branch, f, left, right)
         };
         match golden_max(|f| probe(f).map(|s| growth(f, s)), fa, fc, PEAK_TOLERANCE_HZ) {
-            Some((f, g)) if g >= gb => {
+            Ok((f, g)) if g >= gb => {
                 let s = probe(f).expect("the probe succeeded at this speed a moment ago");
                 peaks.push(Peak { speed_hz: f, growth_per_s: g, frequency_hz: s.im * f });
             }
             // Not unimodal on the bracket or a failed probe: keep the grid point.
-            Some(_) => peaks.push(Peak { speed_hz: fb, growth_per_s: gb, frequency_hz: sb.im * fb }),
-            None => stats.unrefined += 1,
+            Ok(_) => peaks.push(Peak { speed_hz: fb, growth_per_s: gb, frequency_hz: sb.im * fb }),
+            Err(_) => stats.unrefined += 1,
         }
     }
     let endpoints = [points.first(), points.last()].into_iter().flatten().map(|&(_, f, s)| Peak {
@@ -234,11 +187,11 @@ fn analyse_branch(grid: &Grid, strip: usize, branch: Branch) -> (Band, BandStats
 /// prediction, checked on a grid 8× finer when the coarse step is in doubt.
 fn continuous_step(grid: &Grid, strip: usize, branch: Branch, other: Branch, k: usize) -> bool {
     let cells = &grid.cells[strip];
-    let speeds = &grid.def.speeds;
-    let (Some(s_prev), Some(s_now)) = (cells[k - 1].root(branch), cells[k].root(branch)) else {
+    let speeds = grid.def.speeds();
+    let (Some(s_prev), Some(s_now)) = (root(&cells[k - 1], branch), root(&cells[k], branch)) else {
         return true;
     };
-    let predicted = match cells.get(k.wrapping_sub(2)).and_then(|c| c.root(branch)) {
+    let predicted = match cells.get(k.wrapping_sub(2)).and_then(|c| root(c, branch)) {
         Some(s_prev2) if k >= 2 => {
             s_prev
                 + (s_prev - s_prev2)
@@ -246,12 +199,12 @@ fn continuous_step(grid: &Grid, strip: usize, branch: Branch, other: Branch, k: 
         }
         _ => s_prev,
     };
-    let separation = cells[k].root(other).map_or(f64::INFINITY, |o| (o - s_now).norm());
+    let separation = root(&cells[k], other).map_or(f64::INFINITY, |o| (o - s_now).norm());
     if (s_now - predicted).norm() <= 0.25 * separation {
         return true;
     }
     // Re-track on a finer grid between the two speeds.
-    let n = grid.def.hot_spots[strip];
+    let n = grid.def.hot_spots()[strip];
     let sub_steps = 8;
     let (f0, f1) = (speeds.at(k - 1), speeds.at(k));
     let mut history = vec![(f0, s_prev)];

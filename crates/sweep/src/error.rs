@@ -25,9 +25,7 @@ pub enum SweepError {
     #[error(transparent)]
     Io(#[from] judder_io::IoError),
     /// The grid exceeds the cell limit.
-    #[error(
-        "the grid has {cells} cells, more than the limit of {limit}; narrow it, raise --max-cells, or pass --force"
-    )]
+    #[error("the grid has {cells} cells, more than the limit of {limit}")]
     TooManyCells {
         /// Cells in the grid.
         cells: u64,
@@ -44,18 +42,12 @@ pub enum SweepError {
         /// What the machine has.
         available_gib: f64,
     },
-    /// A results directory is missing a file or holds a malformed one.
-    #[error("{path}: {message}")]
-    Results {
-        /// The file.
-        path: PathBuf,
-        /// What is wrong.
-        message: String,
-    },
+    /// A result file cannot be read or written.
+    #[error(transparent)]
+    Results(#[from] judder_results::ResultsError),
     /// The output directory holds checkpoints of an interrupted run.
     #[error(
-        "{} holds {checkpoints} checkpoint file(s) of an interrupted sweep: pass --resume to continue it \
-         or --restart to discard them",
+        "{} holds {checkpoints} checkpoint file(s) of an interrupted sweep: continue it or discard them",
         dir.display()
     )]
     Interrupted {
@@ -67,4 +59,15 @@ pub enum SweepError {
     /// The thermal model failed for a speed of the grid.
     #[error("thermal rates: {0}")]
     Thermal(String),
+    /// A unit that a merge needs has no valid checkpoint.
+    #[error("{}: unit {unit} has no valid checkpoint", dir.display())]
+    MissingUnit {
+        /// The checkpoint directory searched.
+        dir: PathBuf,
+        /// Global index of the unit.
+        unit: usize,
+    },
+    /// The worker pool cannot be built.
+    #[error("cannot start the worker threads: {0}")]
+    Threads(String),
 }

@@ -1,38 +1,50 @@
 //! The sweep driver: stability maps over rotation speed × hot-spot number.
 //!
-//! A [`SweepDefinition`] (from a sweep file) is cut into units of
-//! [`compute::SPEEDS_PER_UNIT`] consecutive speeds × every hot-spot number.
-//! Units are independent and ordered: they run in parallel on a rayon pool,
-//! each writes a checkpoint when done, and the results are assembled by unit
-//! index, so every output file is byte-identical for any thread count and
-//! after an interrupted run is resumed. Every cell is a certified
-//! argument-principle solve of its strip, seeded by continuation along speed.
+//! A run is three steps, each usable alone:
+//! 1. **plan** — [`Plan`]: validated maps (one [`SweepDefinition`] per
+//!    parameter set), each cut into units of [`plan::SPEEDS_PER_UNIT`]
+//!    consecutive speeds × every hot-spot number, each unit with a stable
+//!    global index, each map with a fingerprint of everything that changes
+//!    the bytes of its results;
+//! 2. **execute** — [`execute::execute`]: computes a selection of units on a
+//!    rayon pool into a checkpoint [`Store`], keeping nothing in memory;
+//!    a selection can be all units, the missing ones (`--resume`), or one
+//!    shard's;
+//! 3. **merge** — [`merge::merge_map`]: checks that every unit of a map is
+//!    in the store, assembles them by index, analyses the bands and writes
+//!    the files.
 //!
-//! This crate and the CLI are the only ones that touch the file system.
+//! [`run_sweep`] is the three in a row. Units are independent and ordered,
+//! so every output file is byte-identical for any thread count and after an
+//! interrupted run is resumed. Every cell is a certified argument-principle
+//! solve of its strip, seeded by continuation along speed.
+//!
+//! This crate, `judder-results` and the CLI are the only ones that touch the
+//! file system.
 
 pub mod bands;
 pub mod compute;
 mod error;
+pub mod execute;
+pub mod merge;
 mod onedim;
-pub mod output;
+pub mod plan;
 mod spec;
+pub mod store;
 
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
-use judder_model::ThermalRates;
-use rayon::prelude::*;
-
 pub use error::SweepError;
+pub use onedim::SearchFailure;
+pub use plan::{MapPlan, Plan, UnitId};
 pub use spec::{
-    HotSpotAxis, PAPER_SWEEP, RatesSpec, SigmaRange, SpeedAxis, SpeedGrid, SweepDefinition, SweepFile,
-    load_sweep, paper_sweep, parse_sweep,
+    HotSpotAxis, MAX_SWEEP_FILE_BYTES, PAPER_SWEEP, RatesSpec, SigmaRange, SpeedAxis, SpeedGrid,
+    SweepDefinition, SweepFile, load_sweep, paper_sweep, parse_sweep,
 };
+pub use store::Store;
 
-use crate::bands::Grid;
-use crate::compute::{UnitResult, WorkStats, compute_unit, unit_count};
-use crate::output::{BandsFile, Counts, RunInfo, SCHEMA_VERSION, Summary, SweepInfo};
+use crate::merge::{MapReport, RunContext};
 
 /// Default refusal threshold for the number of cells (`--max-cells`).
 pub const DEFAULT_MAX_CELLS: u64 = 100_000_000;
@@ -61,13 +73,7 @@ pub struct RunOptions {
 }
 
 /// What a finished sweep wrote.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RunReport {
-    /// The summary written to summary.json.
-    pub summary: Summary,
-    /// The bands written to bands.json.
-    pub bands: BandsFile,
-}
+pub type RunReport = MapReport;
 
 /// Checks the grid against the cell limit and the machine's memory.
 pub fn check_size(def: &SweepDefinition, options: &RunOptions) -> Result<(), SweepError> {
@@ -93,22 +99,9 @@ fn available_memory_bytes() -> Option<f64> {
     Some(kib * 1024.0)
 }
 
-/// α, β at every grid speed: the fixed pair, or those of the Section 2
-/// thermal model (the last complete revolution before the braking time),
-/// each distinct speed computed once, in parallel, in input order.
-pub fn resolve_rates(def: &SweepDefinition) -> Result<Vec<ThermalRates>, SweepError> {
-    match def.rates {
-        RatesSpec::Fixed { alpha, beta } => Ok(vec![ThermalRates { alpha, beta }; def.speeds.len()]),
-        RatesSpec::Thermal { braking_time_s, refine } => {
-            let speeds: Vec<f64> = def.speeds.iter().collect();
-            judder_thermal::rates_for_speeds(&def.params.thermal, &speeds, braking_time_s, refine)
-                .map_err(|e| SweepError::Thermal(e.to_string()))
-        }
-    }
-}
-
-/// Runs a sweep and writes roots.csv, bands.json and summary.json (plus
-/// rates.csv in the thermal-rates mode) into `options.out_dir`.
+/// Runs a sweep (plan, execute every unit, merge) and writes roots.csv,
+/// bands.json and summary.json (plus rates.csv in the thermal-rates mode)
+/// into `options.out_dir`.
 ///
 /// `progress` is called with the number of cells finished so far (from any
 /// thread); checkpoints of finished units are kept in `out_dir/.partial`
@@ -121,103 +114,27 @@ pub fn run_sweep(
     let started = Instant::now();
     check_size(def, options)?;
     let out = &options.out_dir;
-    let io_error = |source| SweepError::Io(judder_io::IoError::Write { path: out.clone(), source });
-    let partial = output::checkpoint_dir(out);
-    if !options.resume && partial.exists() {
-        let checkpoints = std::fs::read_dir(&partial).map_err(io_error)?.count();
-        if checkpoints > 0 && !options.restart {
-            return Err(SweepError::Interrupted { dir: partial, checkpoints });
-        }
-        std::fs::remove_dir_all(&partial).map_err(io_error)?;
-    }
-    std::fs::create_dir_all(&partial).map_err(io_error)?;
-
+    std::fs::create_dir_all(out)
+        .map_err(|source| SweepError::Io(judder_io::IoError::Write { path: out.clone(), source }))?;
+    let store = Store::in_dir(out);
+    store.prepare(options.resume, options.restart)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(options.threads)
         .build()
-        .map_err(|e| SweepError::Invalid { origin: "--threads".into(), message: e.to_string() })?;
+        .map_err(|e| SweepError::Threads(e.to_string()))?;
     let threads = pool.current_num_threads();
-    let fingerprint = def.fingerprint();
-
+    let plan = Plan::single(def.clone());
     pool.install(|| {
-        let rates = resolve_rates(def)?;
-        let units = unit_count(def);
-        let done = AtomicU64::new(0);
-        let resumed = AtomicU64::new(0);
-        let results: Vec<(UnitResult, u64)> = (0..units)
-            .into_par_iter()
-            .map(|index| {
-                let loaded =
-                    options.resume.then(|| output::load_checkpoint(out, index, &fingerprint)).flatten();
-                let (unit, rows) = match loaded {
-                    Some(unit) => {
-                        resumed.fetch_add(1, Ordering::Relaxed);
-                        // Rows are rewritten from the checkpoint, never trusted from disk.
-                        let (text, rows) = output::unit_rows(def, &unit);
-                        judder_io::atomic_write_unsynced(&output::rows_path(out, index), text.as_bytes())?;
-                        (unit, rows)
-                    }
-                    None => {
-                        let unit = compute_unit(def, &rates, index);
-                        let rows = output::save_unit(def, out, &fingerprint, &unit)?;
-                        (unit, rows)
-                    }
-                };
-                let cells =
-                    done.fetch_add(unit.cells.len() as u64, Ordering::Relaxed) + unit.cells.len() as u64;
-                progress(cells);
-                Ok((unit, rows))
-            })
-            .collect::<Result<_, SweepError>>()?;
-
-        // Assemble cells[strip][speed] by unit index.
-        let strips = def.hot_spots.len();
-        let mut cells = vec![Vec::with_capacity(def.speeds.len()); strips];
-        let mut work = WorkStats::default();
-        let mut roots = 0;
-        for (unit, rows) in &results {
-            roots += rows;
-            work.add(&unit.stats);
-            let per_strip = unit.cells.len() / strips;
-            for (strip, chunk) in unit.cells.chunks(per_strip).enumerate() {
-                cells[strip].extend_from_slice(chunk);
-            }
-        }
-        drop(results);
-        let grid_s = started.elapsed().as_secs_f64();
-        let grid = Grid { def, rates: &rates, cells };
-        // The band analysis (compute) overlaps writing roots.csv (I/O: the
-        // units' row blocks, formatted by the workers, copied in order).
-        let ((bands, band_stats, bands_s), written) = rayon::join(
-            || {
-                let (bands, stats) = bands::analyse(&grid);
-                (bands, stats, started.elapsed().as_secs_f64() - grid_s)
-            },
-            || output::write_roots(&out.join("roots.csv"), out, units),
-        );
-        written?;
-        let bands_file = BandsFile { schema_version: SCHEMA_VERSION, bands };
-        output::write_json(&out.join("bands.json"), &bands_file)?;
-        if matches!(def.rates, RatesSpec::Thermal { .. }) {
-            output::write_rates(&out.join("rates.csv"), def, &rates)?;
-        }
-        let summary = Summary {
-            schema_version: SCHEMA_VERSION,
-            program: format!("judder {}", env!("CARGO_PKG_VERSION")),
-            sweep: SweepInfo::of(def),
-            params: judder_io::ParamsDocument::full(&def.params),
-            counts: Counts { roots, work, bands: band_stats },
-            run: RunInfo {
-                wall_time_s: started.elapsed().as_secs_f64(),
-                grid_s,
-                bands_s,
-                write_s: started.elapsed().as_secs_f64() - grid_s,
-                threads,
-                resumed_units: resumed.load(Ordering::Relaxed) as usize,
-            },
+        let units: Vec<UnitId> = plan.all_units().collect();
+        let executed = execute::execute(&plan, &units, &store, options.resume, progress)?;
+        let run = RunContext {
+            started,
+            grid_s: started.elapsed().as_secs_f64(),
+            threads,
+            resumed_units: executed.resumed_units,
         };
-        output::write_json(&out.join("summary.json"), &summary)?;
-        std::fs::remove_dir_all(&partial).map_err(io_error)?;
-        Ok(RunReport { summary, bands: bands_file })
+        let report = merge::merge_map(&plan, 0, &store, out, run)?;
+        store.remove()?;
+        Ok(report)
     })
 }

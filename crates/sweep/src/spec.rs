@@ -13,7 +13,9 @@
 use std::path::{Path, PathBuf};
 
 use judder_det::{DEFAULT_SIGMA_RANGE, MAX_HOT_SPOTS, Region};
+use judder_io::ParamsDocument;
 use judder_model::{Params, ThermalRates};
+pub use judder_results::RatesSpec;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
@@ -21,6 +23,9 @@ use crate::SweepError;
 
 /// The paper's Fig. 6 sweep (sweeps/paper-fig6.json), embedded in the binary.
 pub const PAPER_SWEEP: &str = include_str!("../../../sweeps/paper-fig6.json");
+
+/// Largest sweep file read, bytes (a list of a million speeds fits).
+pub const MAX_SWEEP_FILE_BYTES: u64 = 64 << 20;
 
 /// A sweep file as written.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -31,7 +36,7 @@ pub struct SweepFile {
     pub name: String,
     /// Parameter overrides, as in a parameter file.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub params: Option<serde_json::Value>,
+    pub params: Option<ParamsDocument>,
     /// A parameter file, relative to the sweep file.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub params_file: Option<PathBuf>,
@@ -81,47 +86,6 @@ pub struct HotSpotAxis {
     pub to: i64,
 }
 
-/// Where α and β come from.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "mode", rename_all = "lowercase", deny_unknown_fields)]
-pub enum RatesSpec {
-    /// The same α, β at every speed (the paper's Fig. 6 uses 1, 1).
-    Fixed {
-        /// Expansion rate α.
-        #[serde(default = "one")]
-        alpha: f64,
-        /// Shrinkage rate β.
-        #[serde(default = "one")]
-        beta: f64,
-    },
-    /// α, β of the Section 2 thermal model at each speed: those of the last
-    /// complete revolution before the braking time.
-    Thermal {
-        /// Braking time, s.
-        #[serde(default = "ten")]
-        braking_time_s: f64,
-        /// Time-step refinement factor K of the thermal model.
-        #[serde(default = "four")]
-        refine: u32,
-    },
-}
-
-fn one() -> f64 {
-    1.0
-}
-fn ten() -> f64 {
-    10.0
-}
-fn four() -> u32 {
-    4
-}
-
-impl Default for RatesSpec {
-    fn default() -> Self {
-        Self::Fixed { alpha: 1.0, beta: 1.0 }
-    }
-}
-
 /// σ range searched in every strip.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -148,45 +112,70 @@ impl Default for SigmaRange {
 }
 
 /// A sweep ready to run: validated, parameters resolved, grid expanded.
+/// Built only by [`parse_sweep`] (or [`SweepDefinition::with_params`] from
+/// another definition), so every value in it has passed its checks.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepDefinition {
-    /// Name (output directory name).
-    pub name: String,
-    /// The file as given (for the summary and the report).
-    pub file: SweepFile,
-    /// SHA-256 of the sweep file's bytes, hex.
-    pub file_sha256: String,
-    /// Resolved parameters.
-    pub params: Params,
-    /// Rotation speeds, Hz, strictly increasing.
-    pub speeds: SpeedGrid,
-    /// Hot-spot numbers, increasing.
-    pub hot_spots: Vec<u32>,
-    /// Thermal-rate mode.
-    pub rates: RatesSpec,
-    /// σ range of every strip.
-    pub sigma_range: (f64, f64),
+    name: String,
+    file: SweepFile,
+    file_sha256: String,
+    params: Params,
+    speeds: SpeedGrid,
+    hot_spots: Vec<u32>,
+    rates: RatesSpec,
+    sigma_range: (f64, f64),
 }
 
 impl SweepDefinition {
+    /// Name (the default output directory name).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The sweep file as given (for the summary and the report).
+    pub fn file(&self) -> &SweepFile {
+        &self.file
+    }
+
+    /// SHA-256 of the sweep file's bytes, hex.
+    pub fn file_sha256(&self) -> &str {
+        &self.file_sha256
+    }
+
+    /// The resolved, validated parameters.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// Rotation speeds, Hz, strictly increasing, all positive.
+    pub fn speeds(&self) -> &SpeedGrid {
+        &self.speeds
+    }
+
+    /// Hot-spot numbers, increasing, in 1..=[`MAX_HOT_SPOTS`].
+    pub fn hot_spots(&self) -> &[u32] {
+        &self.hot_spots
+    }
+
+    /// Where α, β come from (validated).
+    pub fn rates(&self) -> RatesSpec {
+        self.rates
+    }
+
+    /// σ range of every strip (a valid, non-empty range).
+    pub fn sigma_range(&self) -> (f64, f64) {
+        self.sigma_range
+    }
+
     /// Number of grid cells (speeds × hot-spot numbers).
     pub fn cells(&self) -> u64 {
         self.speeds.len() as u64 * self.hot_spots.len() as u64
     }
 
-    /// A fingerprint of everything that determines the results (program
-    /// version, parameters, grid, rates, region): resumed checkpoints must
-    /// carry the same one.
-    pub fn fingerprint(&self) -> String {
-        let canonical = serde_json::json!({
-            "version": env!("CARGO_PKG_VERSION"),
-            "params": judder_io::ParamsDocument::full(&self.params),
-            "speeds_hz": self.speeds,
-            "hot_spots": self.hot_spots,
-            "rates": self.rates,
-            "sigma_range": [self.sigma_range.0, self.sigma_range.1],
-        });
-        hex(&Sha256::digest(canonical.to_string().as_bytes()))
+    /// The same sweep with other (validated) parameters.
+    pub fn with_params(&self, params: Params) -> Result<Self, judder_model::ParamError> {
+        params.validate()?;
+        Ok(Self { params, ..self.clone() })
     }
 }
 
@@ -257,7 +246,10 @@ impl SpeedGrid {
 
 /// Reads and resolves a sweep file.
 pub fn load_sweep(path: &Path) -> Result<SweepDefinition, SweepError> {
-    let bytes = std::fs::read(path).map_err(|source| SweepError::Read { path: path.to_owned(), source })?;
+    let bytes = judder_io::read_capped(path, MAX_SWEEP_FILE_BYTES).map_err(|e| match e {
+        judder_io::IoError::Read { path, source } => SweepError::Read { path, source },
+        other => SweepError::Io(other),
+    })?;
     let text = String::from_utf8_lossy(&bytes);
     let base = path.parent().unwrap_or(Path::new("."));
     parse_sweep(&text, &path.display().to_string(), base)
@@ -276,7 +268,9 @@ pub fn parse_sweep(text: &str, origin: &str, base: &Path) -> Result<SweepDefinit
     let file: SweepFile = serde_json::from_str(text).map_err(|e| invalid(e.to_string()))?;
     let params = match (&file.params, &file.params_file) {
         (Some(_), Some(_)) => return Err(invalid("give either `params` or `params_file`, not both".into())),
-        (Some(value), None) => judder_io::params_from_value(value, &format!("{origin}: params"))?,
+        (Some(doc), None) => doc
+            .resolve()
+            .map_err(|source| judder_io::IoError::Param { origin: format!("{origin}: params"), source })?,
         (None, Some(rel)) => judder_io::load_params(&base.join(rel))?,
         (None, None) => Params::paper(),
     };
@@ -482,13 +476,5 @@ mod tests {
         )
         .unwrap();
         assert_eq!(load_sweep(&sweep).unwrap().params.mechanical.ko, 5e6);
-    }
-
-    #[test]
-    fn fingerprint_changes_with_the_grid() {
-        let a = parse(r#"{"speed_hz": {"values": [40]}, "hot_spots": {"from": 1, "to": 2}}"#).unwrap();
-        let b = parse(r#"{"speed_hz": {"values": [40]}, "hot_spots": {"from": 1, "to": 3}}"#).unwrap();
-        assert_ne!(a.fingerprint(), b.fingerprint());
-        assert_eq!(a.fingerprint(), a.clone().fingerprint());
     }
 }

@@ -6,9 +6,10 @@ use std::path::Path;
 
 use judder_det::{Branch, CharacteristicMatrix, RootOptions, solve_strip};
 use judder_model::ThermalRates;
-use judder_sweep::compute::{compute_unit, unit_count};
-use judder_sweep::output::{read_bands, save_checkpoint};
-use judder_sweep::{RunOptions, SweepDefinition, parse_sweep, resolve_rates, run_sweep};
+use judder_results::BandsFile;
+use judder_sweep::compute::compute_unit;
+use judder_sweep::store::unit_rows;
+use judder_sweep::{Plan, RunOptions, Store, SweepDefinition, UnitId, parse_sweep, run_sweep};
 
 fn sweep(text: &str) -> SweepDefinition {
     parse_sweep(text, "test", Path::new(".")).unwrap()
@@ -68,8 +69,8 @@ fn rows_agree_with_single_point_solves_and_threads_do_not_change_bytes() {
         let branch = Branch::from_name(f[2]).unwrap();
         let (sigma, im): (f64, f64) = (f[3].parse().unwrap(), f[4].parse().unwrap());
         assert_eq!(f[7], "true");
-        let m = CharacteristicMatrix::new(&def.params.mechanical, speed, ThermalRates::UNIT).unwrap();
-        let strip = solve_strip(&m, n, def.sigma_range, &[], &RootOptions::default()).unwrap();
+        let m = CharacteristicMatrix::new(&def.params().mechanical, speed, ThermalRates::UNIT).unwrap();
+        let strip = solve_strip(&m, n, def.sigma_range(), &[], &RootOptions::default()).unwrap();
         let root = strip.branch(branch).unwrap().s;
         assert!((root.re - sigma).abs() < 1e-9 && (root.im - im).abs() < 1e-9, "{line} vs {root}");
         let growth: f64 = f[5].parse().unwrap();
@@ -88,11 +89,9 @@ fn resumed_run_writes_the_same_files() {
     // What an interrupted run leaves behind: checkpoints of some units, plus
     // a stale temporary file.
     let resumed = tempfile::tempdir().unwrap();
-    let rates = resolve_rates(&def).unwrap();
     let partial = resumed.path().join(".partial");
     std::fs::create_dir_all(&partial).unwrap();
-    assert!(unit_count(&def) >= 2);
-    save_checkpoint(resumed.path(), &def.fingerprint(), &compute_unit(&def, &rates, 0)).unwrap();
+    save_first_unit(&def, resumed.path());
     std::fs::write(partial.join(".unit-000001.json.tmp-1"), "{garbage").unwrap();
     let mut opts = options(resumed.path(), 1);
     opts.resume = true;
@@ -109,12 +108,7 @@ fn resumed_run_writes_the_same_files() {
         "rates": {"mode": "fixed", "beta": 0.99}}"#,
     );
     let stale = tempfile::tempdir().unwrap();
-    save_checkpoint(
-        stale.path(),
-        &other.fingerprint(),
-        &compute_unit(&other, &resolve_rates(&other).unwrap(), 0),
-    )
-    .unwrap();
+    save_first_unit(&other, stale.path());
     let mut opts = options(stale.path(), 2);
     opts.resume = true;
     let report = run_sweep(&def, &opts, &|_| {}).unwrap();
@@ -122,14 +116,24 @@ fn resumed_run_writes_the_same_files() {
     assert_eq!(read(full.path(), "roots.csv"), read(stale.path(), "roots.csv"));
 }
 
+/// Saves the checkpoint of unit 0 of `def`, as a run killed after it would.
+fn save_first_unit(def: &SweepDefinition, out: &Path) {
+    let plan = Plan::single(def.clone());
+    assert!(plan.unit_count() >= 2);
+    let unit = UnitId { map: 0, index: 0 };
+    let result = compute_unit(&plan.maps()[0], unit).unwrap();
+    let (rows, _) = unit_rows(&plan, unit, &result);
+    Store::in_dir(out).save(&plan, unit, &result, &rows).unwrap();
+}
+
 /// σ of a branch at a speed, by a cold solve.
 fn sigma_at(def: &SweepDefinition, rates: ThermalRates, n: u32, branch: Branch, speed: f64) -> f64 {
-    let m = CharacteristicMatrix::new(&def.params.mechanical, speed, rates).unwrap();
-    solve_strip(&m, n, def.sigma_range, &[], &RootOptions::default()).unwrap().branch(branch).unwrap().s.re
+    let m = CharacteristicMatrix::new(&def.params().mechanical, speed, rates).unwrap();
+    solve_strip(&m, n, def.sigma_range(), &[], &RootOptions::default()).unwrap().branch(branch).unwrap().s.re
 }
 
 fn check_edges_and_peaks(def: &SweepDefinition, dir: &Path, rates: ThermalRates) -> usize {
-    let bands = read_bands(dir).unwrap();
+    let bands = BandsFile::read(dir).unwrap();
     let mut edges = 0;
     for band in &bands.bands {
         let branch = Branch::from_name(&band.branch).unwrap();
@@ -204,7 +208,7 @@ fn too_many_cells_is_refused_unless_forced() {
     let mut opts = options(dir.path(), 1);
     opts.max_cells = 10;
     let err = run_sweep(&def, &opts, &|_| {}).unwrap_err();
-    assert!(err.to_string().contains("--force"), "{err}");
+    assert!(matches!(err, judder_sweep::SweepError::TooManyCells { limit: 10, .. }), "{err}");
     assert!(!dir.path().join("roots.csv").exists());
     let huge = sweep(
         r#"{"speed_hz": {"from": 1, "to": 1000000, "step": 0.001}, "hot_spots": {"from": 1, "to": 1000}}"#,
@@ -230,7 +234,7 @@ fn thermal_rates_mode_uses_the_section_2_model() {
     assert_eq!(rows.len(), 3);
     for row in &rows {
         let direct =
-            judder_thermal::rates_at(&def.params.thermal, std::f64::consts::TAU * row[0], 2.0, 4).unwrap();
+            judder_thermal::rates_at(&def.params().thermal, std::f64::consts::TAU * row[0], 2.0, 4).unwrap();
         assert_eq!((row[1], row[2]), (direct.alpha, direct.beta));
         assert!(row[1] > 1.0 && row[1] - 1.0 < 1e-4 && row[2] < 1.0 && 1.0 - row[2] < 1e-4, "{row:?}");
     }

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use judder_sweep::output::{BandsFile, read_bands};
+use judder_results::{Band, BandsFile};
 
 use super::print_json;
 use crate::failure::{Failure, InputContext};
@@ -30,7 +30,7 @@ pub struct Args {
 fn sorted(file: &BandsFile) -> BandsFile {
     let mut bands = file.bands.clone();
     bands.sort_by(|a, b| {
-        let g = |x: &judder_sweep::bands::Band| x.peak.map_or(f64::NEG_INFINITY, |p| p.growth_per_s);
+        let g = |x: &Band| x.peak.map_or(f64::NEG_INFINITY, |p| p.growth_per_s);
         g(b).total_cmp(&g(a)).then(a.hot_spots.cmp(&b.hot_spots)).then(a.branch.cmp(&b.branch))
     });
     BandsFile { schema_version: file.schema_version, bands }
@@ -76,7 +76,7 @@ pub fn print_bands(file: &BandsFile, top: Option<usize>) {
 }
 
 pub fn run(args: &Args) -> Result<(), Failure> {
-    let file = read_bands(&args.dir).input()?;
+    let file = BandsFile::read(&args.dir).input()?;
     if args.json {
         let mut sorted = sorted(&file);
         if let Some(n) = args.top {

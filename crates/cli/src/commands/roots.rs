@@ -44,14 +44,26 @@ pub struct Args {
     json: bool,
 }
 
+/// Version of the `judder roots --json` layout.
+const ROOTS_SCHEMA_VERSION: u32 = 1;
+
 #[derive(Serialize)]
 struct RootsJson {
+    schema_version: u32,
     speed_hz: f64,
     hot_spots: u32,
     region: RegionJson,
-    count: usize,
+    /// The argument-principle count; null when no contour was integrated.
+    count: Option<usize>,
     certified: bool,
+    certificate: CertificateJson,
     roots: Vec<RootJson>,
+}
+
+#[derive(Serialize)]
+struct CertificateJson {
+    status: &'static str,
+    reason: String,
 }
 
 #[derive(Serialize)]
@@ -95,6 +107,7 @@ impl From<Phasor> for PhasorJson {
 
 fn to_json(speed_hz: f64, strip: &StripSolution) -> RootsJson {
     RootsJson {
+        schema_version: ROOTS_SCHEMA_VERSION,
         speed_hz,
         hot_spots: strip.hot_spots,
         region: RegionJson {
@@ -104,7 +117,11 @@ fn to_json(speed_hz: f64, strip: &StripSolution) -> RootsJson {
             im_max: strip.region.im_max,
         },
         count: strip.count,
-        certified: strip.certified,
+        certified: strip.certified(),
+        certificate: CertificateJson {
+            status: strip.certificate.status(),
+            reason: strip.certificate.reason(),
+        },
         roots: strip
             .roots
             .iter()
@@ -148,21 +165,23 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         return print_json(&to_json(args.speed_hz, &strip));
     }
     let r = &strip.region;
+    let found = strip.roots.len();
+    let verdict = if strip.certified() {
+        format!(
+            "{found} root{}, count certified by the argument principle",
+            if found == 1 { "" } else { "s" }
+        )
+    } else {
+        let count = strip.count.map_or("no count".to_owned(), |c| format!("counted {c}"));
+        format!(
+            "NOT certified ({}): {count}, {found} found; {}",
+            strip.certificate.status(),
+            strip.certificate.reason()
+        )
+    };
     println!(
-        "{} Hz, N = {}: σ in [{}, {}], Im s in [{}, {}): {} root{}, {}",
-        args.speed_hz,
-        n,
-        r.sigma_min,
-        r.sigma_max,
-        r.im_min,
-        r.im_max,
-        strip.count,
-        if strip.count == 1 { "" } else { "s" },
-        if strip.certified {
-            "count certified by the argument principle"
-        } else {
-            "NOT certified: the count could not be established"
-        }
+        "{} Hz, N = {}: σ in [{}, {}], Im s in [{}, {}): {verdict}",
+        args.speed_hz, n, r.sigma_min, r.sigma_max, r.im_min, r.im_max,
     );
     let mut roots = Table::new(&["branch", "sigma", "Im s", "growth 1/s", "frequency Hz", "stable"]);
     for root in &strip.roots {

@@ -1,17 +1,20 @@
 //! `judder simulate`: time-domain simulation at one speed (Section 3.4,
 //! Figs. 7–10), compared with the linear analysis.
 
-use std::io::{IsTerminal, Write};
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use judder_io::{atomic_write_with, fmt_f64};
 use judder_model::{Params, ThermalRates};
+use judder_results::{
+    AgreementDoc, GrowthFitDoc, HOTSPOTS_CSV, HotSpotMapDoc, HotSpotRow, LinearDoc, PROFILE_CSV, ProfileRow,
+    SIMULATION_JSON, SIMULATION_SCHEMA_VERSION, SPECTRUM_CSV, SimulationDoc, SpectrumDoc, SpectrumRow,
+    WAVEFORM_CSV, WaveformRow, write_csv, write_json,
+};
 use judder_sim::{
     Analysis, AnalysisOptions, DEFAULT_DTV_M, DEFAULT_DURATION_S, DEFAULT_INITIAL_X1_M, HotSpotMap,
     InitialState, Plan, Run, SimConfig, SimError,
 };
-use serde::Serialize;
 
 use super::{ParamsArg, print_json};
 use crate::failure::{Failure, InputContext};
@@ -85,83 +88,6 @@ pub struct Args {
     json: bool,
 }
 
-#[derive(Serialize)]
-struct SimulationJson {
-    schema_version: u32,
-    speed_hz: f64,
-    duration_s: f64,
-    steps_per_rev: usize,
-    step_s: f64,
-    steps: usize,
-    steps_per_mode_period: f64,
-    alpha: f64,
-    beta: f64,
-    initial_x1_m: f64,
-    growth_per_s: f64,
-    growth_fit: GrowthJson,
-    peak_frequency_hz: f64,
-    spectrum: SpectrumJson,
-    hot_spots: usize,
-    hot_spots_outer: usize,
-    u_phase_deg: Option<f64>,
-    u_amplitude_ratio: Option<f64>,
-    linear: LinearJson,
-    agreement: AgreementJson,
-    max_surface_temp_k: f64,
-    hot_spot_map: MapJson,
-}
-
-#[derive(Serialize)]
-struct GrowthJson {
-    method: &'static str,
-    start_s: f64,
-    end_s: f64,
-    extrema: usize,
-    rms_residual: f64,
-}
-
-#[derive(Serialize)]
-struct SpectrumJson {
-    window: &'static str,
-    start_s: f64,
-    end_s: f64,
-    frequency_step_hz: f64,
-    peak_amplitude_m: f64,
-}
-
-#[derive(Serialize)]
-struct LinearJson {
-    growth_per_s: f64,
-    frequency_hz: f64,
-    hot_spots: u32,
-    sigma: f64,
-    im: f64,
-    branch: &'static str,
-    u_phase_deg: f64,
-    certified: bool,
-    hot_spot_range: [u32; 2],
-}
-
-#[derive(Serialize)]
-struct AgreementJson {
-    growth_relative_difference: f64,
-    frequency_difference_hz: f64,
-}
-
-#[derive(Serialize)]
-struct MapJson {
-    note: &'static str,
-    dtv_um: f64,
-    scale: f64,
-    pad_exit_s: f64,
-    face_temperature_inner_k: f64,
-    face_temperature_outer_k: f64,
-    face_expansion_pp_inner_um: f64,
-    face_expansion_pp_outer_um: f64,
-    max_inner_k: f64,
-    max_outer_k: f64,
-}
-
 const MAP_NOTE: &str = "the linear model fixes only the shape of the expansion pattern, not its size: \
                         u_i and u_o are scaled so that the thickness variation (peak-to-peak of u_i + u_o) \
                         equals dtv_um, and each face's rise is u/(a*H/2) on top of the Section 2 face \
@@ -172,7 +98,7 @@ struct Outcome {
     run: Run,
     analysis: Analysis,
     map: HotSpotMap,
-    json: SimulationJson,
+    json: SimulationDoc,
 }
 
 pub fn run(args: &Args) -> Result<(), Failure> {
@@ -273,8 +199,8 @@ fn simulate(
     let growth = &analysis.growth;
     let spectrum = &analysis.spectrum;
     let root = &linear.root;
-    let json = SimulationJson {
-        schema_version: 1,
+    let json = SimulationDoc {
+        schema_version: SIMULATION_SCHEMA_VERSION,
         speed_hz: plan.speed_hz,
         duration_s: plan.duration_s,
         steps_per_rev: plan.steps_per_rev,
@@ -285,16 +211,17 @@ fn simulate(
         beta: config.rates.beta,
         initial_x1_m: config.initial.x[0],
         growth_per_s: growth.growth_per_s,
-        growth_fit: GrowthJson {
-            method: "least-squares slope of ln|x1| at its extrema (parabolic refinement)",
+        growth_fit: GrowthFitDoc {
+            method: "least-squares slope of ln|x1| at its extrema (parabolic refinement)".into(),
             start_s: growth.start_s,
             end_s: growth.end_s,
             extrema: growth.extrema,
             rms_residual: growth.rms_residual,
+            intercept_ln_m: growth.intercept_ln_m,
         },
         peak_frequency_hz: spectrum.peak_frequency_hz,
-        spectrum: SpectrumJson {
-            window: "hann, zero-padded to a power of two >= 8x, log-parabolic peak interpolation",
+        spectrum: SpectrumDoc {
+            window: "hann, zero-padded to a power of two >= 8x, log-parabolic peak interpolation".into(),
             start_s: spectrum.start_s,
             end_s: spectrum.end_s,
             frequency_step_hz: spectrum.frequency_step_hz,
@@ -304,24 +231,24 @@ fn simulate(
         hot_spots_outer: analysis.profile.hot_spots_outer,
         u_phase_deg: analysis.profile.u_phase_deg,
         u_amplitude_ratio: analysis.profile.u_amplitude_ratio,
-        linear: LinearJson {
+        linear: LinearDoc {
             growth_per_s: root.growth_per_s,
             frequency_hz: root.frequency_hz,
             hot_spots: linear.hot_spots,
             sigma: root.s.re,
             im: root.s.im,
-            branch: root.branch.name(),
+            branch: root.branch.name().into(),
             u_phase_deg: root.mode.u_phase_deg(),
             certified: linear.certified,
             hot_spot_range: [linear.range.0, linear.range.1],
         },
-        agreement: AgreementJson {
+        agreement: AgreementDoc {
             growth_relative_difference: growth.growth_per_s / root.growth_per_s - 1.0,
             frequency_difference_hz: spectrum.peak_frequency_hz - root.frequency_hz,
         },
         max_surface_temp_k: map.max_k,
-        hot_spot_map: MapJson {
-            note: MAP_NOTE,
+        hot_spot_map: HotSpotMapDoc {
+            note: MAP_NOTE.into(),
             dtv_um: map.dtv_m * 1e6,
             scale: map.scale,
             pad_exit_s: exit.time_s,
@@ -337,48 +264,48 @@ fn simulate(
 }
 
 fn write_files(dir: &Path, outcome: &Outcome) -> Result<(), Failure> {
-    let runtime = |e: judder_io::IoError| Failure::Runtime(e.into());
+    let runtime = |e: judder_results::ResultsError| Failure::Runtime(e.into());
     let run = &outcome.run;
-    atomic_write_with(&dir.join("waveform.csv"), |w: &mut dyn Write| {
-        writeln!(w, "t_s,x1_m,x2_m,x3_m,u_i_m,u_o_m")?;
-        for s in &run.waveform {
-            let row = [s.time_s, s.x[0], s.x[1], s.x[2], s.u_i, s.u_o];
-            writeln!(w, "{}", row.map(fmt_f64).join(","))?;
-        }
-        Ok(())
-    })
-    .map_err(runtime)?;
+    let waveform: Vec<WaveformRow> = run
+        .waveform
+        .iter()
+        .map(|s| WaveformRow {
+            t_s: s.time_s,
+            x1_m: s.x[0],
+            x2_m: s.x[1],
+            x3_m: s.x[2],
+            u_i_m: s.u_i,
+            u_o_m: s.u_o,
+        })
+        .collect();
+    write_csv(&dir.join(WAVEFORM_CSV), &waveform).map_err(runtime)?;
     let spectrum = &outcome.analysis.spectrum;
-    atomic_write_with(&dir.join("spectrum.csv"), |w: &mut dyn Write| {
-        writeln!(w, "frequency_hz,amplitude")?;
-        for (k, a) in spectrum.amplitude.iter().enumerate() {
-            writeln!(w, "{},{}", fmt_f64(spectrum.frequency_hz(k)), fmt_f64(*a))?;
-        }
-        Ok(())
-    })
-    .map_err(runtime)?;
+    let rows: Vec<SpectrumRow> = spectrum
+        .amplitude
+        .iter()
+        .enumerate()
+        .map(|(k, &amplitude)| SpectrumRow { frequency_hz: spectrum.frequency_hz(k), amplitude })
+        .collect();
+    write_csv(&dir.join(SPECTRUM_CSV), &rows).map_err(runtime)?;
     let revolution = &run.last_revolution;
-    atomic_write_with(&dir.join("profile.csv"), |w: &mut dyn Write| {
-        writeln!(w, "angle_deg,u_i_m,u_o_m")?;
-        for j in 0..revolution.u_i.len() {
-            let row = [revolution.angle_deg(j), revolution.u_i[j], revolution.u_o[j]];
-            writeln!(w, "{}", row.map(fmt_f64).join(","))?;
-        }
-        Ok(())
-    })
-    .map_err(runtime)?;
+    let profile: Vec<ProfileRow> = (0..revolution.u_i.len())
+        .map(|j| ProfileRow {
+            angle_deg: revolution.angle_deg(j),
+            u_i_m: revolution.u_i[j],
+            u_o_m: revolution.u_o[j],
+        })
+        .collect();
+    write_csv(&dir.join(PROFILE_CSV), &profile).map_err(runtime)?;
     let map = &outcome.map;
-    atomic_write_with(&dir.join("hotspots.csv"), |w: &mut dyn Write| {
-        writeln!(w, "angle_deg,temperature_inner_k,temperature_outer_k")?;
-        for j in 0..map.angle_deg.len() {
-            let row = [map.angle_deg[j], map.inner_k[j], map.outer_k[j]];
-            writeln!(w, "{}", row.map(fmt_f64).join(","))?;
-        }
-        Ok(())
-    })
-    .map_err(runtime)?;
-    let text = serde_json::to_string_pretty(&outcome.json).map_err(|e| Failure::Runtime(e.into()))?;
-    judder_io::atomic_write(&dir.join("simulation.json"), format!("{text}\n").as_bytes()).map_err(runtime)
+    let hot_spots: Vec<HotSpotRow> = (0..map.angle_deg.len())
+        .map(|j| HotSpotRow {
+            angle_deg: map.angle_deg[j],
+            temperature_inner_k: map.inner_k[j],
+            temperature_outer_k: map.outer_k[j],
+        })
+        .collect();
+    write_csv(&dir.join(HOTSPOTS_CSV), &hot_spots).map_err(runtime)?;
+    write_json(&dir.join(SIMULATION_JSON), &outcome.json).map_err(runtime)
 }
 
 fn print_summary(outcome: &Outcome, out: Option<&Path>) {

@@ -4,7 +4,9 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use judder_sweep::{DEFAULT_MAX_CELLS, RunOptions, SweepDefinition, load_sweep, paper_sweep, run_sweep};
+use judder_sweep::{
+    DEFAULT_MAX_CELLS, RunOptions, SweepDefinition, SweepError, load_sweep, paper_sweep, run_sweep,
+};
 
 use super::bands::print_bands;
 use crate::failure::{Failure, InputContext};
@@ -66,7 +68,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         Some(path) => load_sweep(path).input()?,
         None => paper_sweep(),
     };
-    let out_dir = args.out.clone().unwrap_or_else(|| PathBuf::from("results").join(&def.name));
+    let out_dir = args.out.clone().unwrap_or_else(|| PathBuf::from("results").join(def.name()));
     let options = RunOptions {
         out_dir: out_dir.clone(),
         resume: args.resume,
@@ -75,7 +77,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         max_cells: args.max_cells,
         force: args.force,
     };
-    judder_sweep::check_size(&def, &options).input()?;
+    judder_sweep::check_size(&def, &options).map_err(|e| sweep_failure(e))?;
     std::fs::create_dir_all(&out_dir)
         .map_err(|e| anyhow::anyhow!("cannot create output directory {}: {e}", out_dir.display()))
         .input()?;
@@ -91,12 +93,9 @@ pub fn run(args: &Args) -> Result<(), Failure> {
             .expect("valid template")
             .progress_chars("=> "),
         );
-        bar.set_message(def.name.clone());
+        bar.set_message(def.name().to_owned());
     }
-    let report = run_sweep(&def, &options, &|cells| bar.set_position(cells)).map_err(|e| match e {
-        judder_sweep::SweepError::Io(_) => Failure::Runtime(e.into()),
-        other => Failure::Input(other.into()),
-    })?;
+    let report = run_sweep(&def, &options, &|cells| bar.set_position(cells)).map_err(sweep_failure)?;
     bar.finish_and_clear();
     if args.plot {
         super::plot::after_sweep(&out_dir, !args.quiet && !args.json)?;
@@ -112,7 +111,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     let c = &s.counts;
     println!(
         "{}: {} speeds × {} hot-spot numbers = {} cells in {:.2} s on {} thread{} ({:.1} µs per cell)",
-        def.name,
+        def.name(),
         s.sweep.speeds,
         s.sweep.hot_spot_numbers,
         c.work.cells,
@@ -129,6 +128,16 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         c.work.missing_thermal_roots,
         c.bands.branch_discontinuities
     );
+    if c.work.uncertified_cells > 0 {
+        println!(
+            "warning: {} cells not certified ({} contour refused, {} count mismatch, {} depth exceeded): \
+             their rows say certified=false",
+            c.work.uncertified_cells,
+            c.work.contour_refused_cells,
+            c.work.count_mismatch_cells,
+            c.work.depth_exceeded_cells
+        );
+    }
     if c.work.unstable_mechanical_cells > 0 {
         println!(
             "warning: {} cells have an unstable mechanical root (not in roots.csv)",
@@ -138,4 +147,21 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     println!("wrote {}/{{roots.csv,bands.json,summary.json}}\n", out_dir.display());
     print_bands(&report.bands, Some(10));
     Ok(())
+}
+
+/// A sweep error as the CLI reports it: bad input (exit 2) with the flag
+/// that changes the outcome, or a failure while running (exit 1).
+pub fn sweep_failure(error: SweepError) -> Failure {
+    let hint = match &error {
+        SweepError::TooManyCells { .. } => Some("narrow the grid, raise --max-cells, or pass --force"),
+        SweepError::Interrupted { .. } => Some("pass --resume to continue it or --restart to discard them"),
+        _ => None,
+    };
+    let runtime = matches!(&error, SweepError::Io(judder_io::IoError::Write { .. }) | SweepError::Threads(_))
+        || matches!(&error, SweepError::Results(e) if !e.is_input());
+    let error = match hint {
+        Some(hint) => anyhow::anyhow!("{error}; {hint}"),
+        None => anyhow::Error::from(error),
+    };
+    if runtime { Failure::Runtime(error) } else { Failure::Input(error) }
 }

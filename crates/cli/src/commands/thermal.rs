@@ -1,10 +1,9 @@
 //! `judder thermal`: the disc temperature model of Section 2 at one speed.
 
 use std::f64::consts::PI;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use judder_io::{atomic_write_with, fmt_f64};
+use judder_results::{REVOLUTIONS_CSV, RevolutionRow, THERMAL_CSV, ThermalRow, write_csv};
 use judder_thermal::{ThermalHistory, ThermalRun, simulate};
 use serde::Serialize;
 
@@ -157,22 +156,29 @@ fn write_files(dir: &Path, history: &ThermalHistory) -> Result<(), Failure> {
     std::fs::create_dir_all(dir)
         .map_err(|e| anyhow::anyhow!("cannot create output directory {}: {e}", dir.display()))
         .input()?;
-    atomic_write_with(&dir.join("thermal.csv"), |w: &mut dyn Write| {
-        writeln!(w, "t_s,surface_inner_k,surface_outer_k,mean_k,thickness_m")?;
-        for s in &history.samples {
-            let row = [s.t_s, s.surface_inner_k, s.surface_outer_k, s.mean_k, s.thickness_m];
-            writeln!(w, "{}", row.map(fmt_f64).join(","))?;
-        }
-        Ok(())
-    })
-    .map_err(|e| Failure::Runtime(e.into()))?;
-    atomic_write_with(&dir.join("revolutions.csv"), |w: &mut dyn Write| {
-        writeln!(w, "index,t_entry_s,u_in_m,u_out_m,alpha,beta")?;
-        for r in &history.revolutions {
-            let values = [r.t_entry_s, r.u_in_m, r.u_out_m, r.alpha, r.beta].map(fmt_f64).join(",");
-            writeln!(w, "{},{values}", r.index)?;
-        }
-        Ok(())
-    })
-    .map_err(|e| Failure::Runtime(e.into()))
+    let samples: Vec<ThermalRow> = history
+        .samples
+        .iter()
+        .map(|s| ThermalRow {
+            t_s: s.t_s,
+            surface_inner_k: s.surface_inner_k,
+            surface_outer_k: s.surface_outer_k,
+            mean_k: s.mean_k,
+            thickness_m: s.thickness_m,
+        })
+        .collect();
+    write_csv(&dir.join(THERMAL_CSV), &samples).map_err(|e| Failure::Runtime(e.into()))?;
+    let revolutions: Vec<RevolutionRow> = history
+        .revolutions
+        .iter()
+        .map(|r| RevolutionRow {
+            index: r.index,
+            t_entry_s: r.t_entry_s,
+            u_in_m: r.u_in_m,
+            u_out_m: r.u_out_m,
+            alpha: r.alpha,
+            beta: r.beta,
+        })
+        .collect();
+    write_csv(&dir.join(REVOLUTIONS_CSV), &revolutions).map_err(|e| Failure::Runtime(e.into()))
 }

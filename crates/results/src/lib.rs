@@ -1,0 +1,46 @@
+//! The result files of judder: one home for every file the program writes
+//! and reads back.
+//!
+//! Each CSV file has a row struct ([`Row`]: its header and its fields, in
+//! SI units with the unit in the name) and each JSON file a document struct
+//! with a `schema_version`; the same types write the files (producers fill
+//! them from the numerical crates' results) and read them back (the charts,
+//! `judder bands`, resumption). Floats are written in their shortest
+//! round-trip text, so a file read back gives the numbers bit for bit.
+//!
+//! - a sweep: [`ROOTS_CSV`] ([`RootRow`]), [`RATES_CSV`] ([`RateRow`]),
+//!   [`BANDS_JSON`] ([`BandsFile`]), [`SUMMARY_JSON`] ([`Summary`]), and
+//!   the per-unit [`Checkpoint`]s of a running sweep;
+//! - a thermal run: [`THERMAL_CSV`] ([`ThermalRow`]), [`REVOLUTIONS_CSV`]
+//!   ([`RevolutionRow`]);
+//! - a simulation: [`SIMULATION_JSON`] ([`SimulationDoc`]),
+//!   [`WAVEFORM_CSV`], [`SPECTRUM_CSV`], [`PROFILE_CSV`], [`HOTSPOTS_CSV`].
+//!
+//! This crate depends on the model's plain types only; it does no
+//! numerics. Every write is atomic (through `judder-io`).
+
+mod error;
+pub mod format;
+mod json;
+mod simulation;
+mod sweep;
+mod table;
+mod thermal;
+
+pub use error::ResultsError;
+pub use json::{MAX_JSON_BYTES, check_schema, read_json, to_json_text, write_json};
+pub use simulation::{
+    AgreementDoc, GrowthFitDoc, HOTSPOTS_CSV, HotSpotMapDoc, HotSpotRow, LinearDoc, PROFILE_CSV, ProfileRow,
+    SIMULATION_JSON, SIMULATION_SCHEMA_VERSION, SPECTRUM_CSV, SimulationDoc, SpectrumDoc, SpectrumRow,
+    WAVEFORM_CSV, WaveformRow,
+};
+pub use sweep::{
+    BANDS_JSON, Band, BandStats, BandsFile, Cell, Checkpoint, Counts, Interval, NaturalModeDoc, Peak,
+    RATES_CSV, ROOTS_CSV, RateRow, RatesSpec, RootRow, RunInfo, SUMMARY_JSON, Summary, SweepInfo, UnitResult,
+    WorkStats,
+};
+pub use table::{Row, read_csv, rows_block, write_csv, write_rows};
+pub use thermal::{REVOLUTIONS_CSV, RevolutionRow, THERMAL_CSV, ThermalRow};
+
+/// Version of the bands.json and summary.json layouts.
+pub const SCHEMA_VERSION: u32 = 1;

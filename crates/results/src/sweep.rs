@@ -1,0 +1,403 @@
+//! The files of a sweep: roots.csv, rates.csv, bands.json, summary.json and
+//! the per-unit checkpoints of a running sweep.
+
+use std::path::Path;
+
+use judder_model::Branch;
+use serde::{Deserialize, Serialize};
+
+use crate::format::{branch_name, shortest};
+use crate::json::{check_schema, read_json};
+use crate::table::Row;
+use crate::{ResultsError, SCHEMA_VERSION};
+
+/// File name of the roots table.
+pub const ROOTS_CSV: &str = "roots.csv";
+/// File name of the thermal rates table (thermal-rates mode).
+pub const RATES_CSV: &str = "rates.csv";
+/// File name of the bands document.
+pub const BANDS_JSON: &str = "bands.json";
+/// File name of the summary document.
+pub const SUMMARY_JSON: &str = "summary.json";
+
+/// One row of roots.csv: one root of one strip at one grid speed. Rows are
+/// sorted by speed, hot-spot number, then branch (anti-phase first).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RootRow {
+    /// Rotation speed f, Hz.
+    #[serde(with = "shortest")]
+    pub speed_hz: f64,
+    /// Hot-spot number N of the strip.
+    pub hot_spots: u32,
+    /// Branch of the root.
+    #[serde(with = "branch_name")]
+    pub branch: Branch,
+    /// Real part σ of the root s, dimensionless (time scaled by ω).
+    #[serde(with = "shortest")]
+    pub sigma: f64,
+    /// Imaginary part of s, dimensionless (oscillations per revolution).
+    #[serde(with = "shortest")]
+    pub im: f64,
+    /// Growth rate σω = σ·2πf, 1/s.
+    #[serde(with = "shortest")]
+    pub growth_per_s: f64,
+    /// Judder frequency Im(s)·f, Hz.
+    #[serde(with = "shortest")]
+    pub frequency_hz: f64,
+    /// Whether the strip's root count is certified and all its roots found.
+    pub certified: bool,
+}
+
+impl Row for RootRow {
+    const HEADER: &'static [&'static str] =
+        &["speed_hz", "hot_spots", "branch", "sigma", "im", "growth_per_s", "frequency_hz", "certified"];
+}
+
+/// One row of rates.csv: α and β of the Section 2 thermal model at one
+/// grid speed (thermal-rates mode).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RateRow {
+    /// Rotation speed, Hz.
+    #[serde(with = "shortest")]
+    pub speed_hz: f64,
+    /// Expansion rate α, dimensionless (> 1).
+    #[serde(with = "shortest")]
+    pub alpha: f64,
+    /// Shrinkage rate β, dimensionless (< 1).
+    #[serde(with = "shortest")]
+    pub beta: f64,
+}
+
+impl Row for RateRow {
+    const HEADER: &'static [&'static str] = &["speed_hz", "alpha", "beta"];
+}
+
+/// Where the thermal rates α, β of a sweep come from, as written in sweep
+/// files (`"rates"`) and recorded in summary.json.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "mode", rename_all = "lowercase", deny_unknown_fields)]
+pub enum RatesSpec {
+    /// The same α, β at every speed (the paper's Fig. 6 uses 1, 1).
+    Fixed {
+        /// Expansion rate α, dimensionless.
+        #[serde(default = "one")]
+        alpha: f64,
+        /// Shrinkage rate β, dimensionless.
+        #[serde(default = "one")]
+        beta: f64,
+    },
+    /// α, β of the Section 2 thermal model at each speed: those of the last
+    /// complete revolution before the braking time.
+    Thermal {
+        /// Braking time, s.
+        #[serde(default = "ten")]
+        braking_time_s: f64,
+        /// Time-step refinement factor K of the thermal model.
+        #[serde(default = "four")]
+        refine: u32,
+    },
+}
+
+fn one() -> f64 {
+    1.0
+}
+fn ten() -> f64 {
+    10.0
+}
+fn four() -> u32 {
+    4
+}
+
+impl Default for RatesSpec {
+    fn default() -> Self {
+        Self::Fixed { alpha: 1.0, beta: 1.0 }
+    }
+}
+
+impl RatesSpec {
+    /// The rates of a summary's sweep definition (`definition.rates`),
+    /// fixed α = β = 1 when the definition gives none.
+    pub fn of_definition(definition: &serde_json::Value) -> Result<Self, String> {
+        match definition.get("rates") {
+            None => Ok(Self::default()),
+            Some(value) => Self::deserialize(value).map_err(|e| format!("sweep.definition.rates: {e}")),
+        }
+    }
+}
+
+/// A speed interval where a branch is unstable (σ > 0).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Interval {
+    /// Lower critical speed, Hz; None where the interval starts at the grid's
+    /// first speed.
+    pub from_hz: Option<f64>,
+    /// Upper critical speed, Hz; None where it runs to the grid's last speed.
+    pub to_hz: Option<f64>,
+}
+
+/// A maximum of the growth rate σω along a branch.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Peak {
+    /// Rotation speed, Hz.
+    pub speed_hz: f64,
+    /// Growth rate σω, 1/s.
+    pub growth_per_s: f64,
+    /// Judder frequency Im(s)·f, Hz.
+    pub frequency_hz: f64,
+}
+
+/// Bands and peaks of one (hot-spot number, branch).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Band {
+    /// Hot-spot number N.
+    pub hot_spots: u32,
+    /// Branch name: "anti-phase" or "in-phase".
+    pub branch: String,
+    /// Unstable speed intervals, increasing.
+    pub unstable: Vec<Interval>,
+    /// Global maximum of the growth over the grid (refined when interior).
+    pub peak: Option<Peak>,
+    /// Every interior local maximum, refined, increasing in speed.
+    pub peaks: Vec<Peak>,
+}
+
+/// bands.json.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BandsFile {
+    /// [`SCHEMA_VERSION`].
+    pub schema_version: u32,
+    /// One entry per (hot-spot number, branch), ordered by N then branch.
+    pub bands: Vec<Band>,
+}
+
+impl BandsFile {
+    /// The bands of a finished analysis, with the current schema version.
+    pub fn new(bands: Vec<Band>) -> Self {
+        Self { schema_version: SCHEMA_VERSION, bands }
+    }
+
+    /// Reads `dir/bands.json`, checking its schema version and branches.
+    pub fn read(dir: &Path) -> Result<Self, ResultsError> {
+        let path = dir.join(BANDS_JSON);
+        let file: BandsFile = read_json(&path)?;
+        check_schema(&path, file.schema_version, SCHEMA_VERSION)?;
+        for band in &file.bands {
+            if Branch::from_name(&band.branch).is_none_or(|b| !b.is_thermal()) {
+                return Err(ResultsError::malformed(path, format!("unknown branch {:?}", band.branch)));
+            }
+        }
+        Ok(file)
+    }
+}
+
+/// Counts of the work a set of grid cells took, and what they found.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct WorkStats {
+    /// Grid cells solved.
+    pub cells: u64,
+    /// Cells whose count could not be certified (the sum of the three
+    /// reasons below).
+    pub uncertified_cells: u64,
+    /// Uncertified: no contour around the strip could be integrated.
+    pub contour_refused_cells: u64,
+    /// Uncertified: the roots found did not match the argument-principle count.
+    pub count_mismatch_cells: u64,
+    /// Uncertified: subdivision reached its depth limit.
+    pub depth_exceeded_cells: u64,
+    /// Thermal roots expected (two per cell) but not in the σ region.
+    pub missing_thermal_roots: u64,
+    /// Cells with a mechanical root of σ > 0.
+    pub unstable_mechanical_cells: u64,
+    /// Newton steps.
+    pub newton_iterations: u64,
+    /// Evaluations of (det A)'/det A in Newton.
+    pub newton_evaluations: u64,
+    /// Evaluations of (det A)'/det A on argument-principle contours.
+    pub argument_principle_evaluations: u64,
+    /// Contours moved off a root.
+    pub contour_moves: u64,
+    /// Rectangles subdivided.
+    pub subdivisions: u64,
+}
+
+impl WorkStats {
+    /// Adds another set of counts.
+    pub fn add(&mut self, o: &WorkStats) {
+        self.cells += o.cells;
+        self.uncertified_cells += o.uncertified_cells;
+        self.contour_refused_cells += o.contour_refused_cells;
+        self.count_mismatch_cells += o.count_mismatch_cells;
+        self.depth_exceeded_cells += o.depth_exceeded_cells;
+        self.missing_thermal_roots += o.missing_thermal_roots;
+        self.unstable_mechanical_cells += o.unstable_mechanical_cells;
+        self.newton_iterations += o.newton_iterations;
+        self.newton_evaluations += o.newton_evaluations;
+        self.argument_principle_evaluations += o.argument_principle_evaluations;
+        self.contour_moves += o.contour_moves;
+        self.subdivisions += o.subdivisions;
+    }
+}
+
+/// Counts from the band analysis, for the summary.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct BandStats {
+    /// Band edges refined to their tolerance.
+    pub edges: u64,
+    /// Edges or peaks whose refinement failed (a probe could not be
+    /// certified); these are omitted from bands.json.
+    pub unrefined: u64,
+    /// Grid steps where a branch's root is not the continuation of the
+    /// previous ones even on an 8× finer speed grid (a jump between roots, or
+    /// a swap of the in-/anti-phase character).
+    pub branch_discontinuities: u64,
+}
+
+impl BandStats {
+    /// Adds another set of counts.
+    pub fn add(&mut self, o: &BandStats) {
+        self.edges += o.edges;
+        self.unrefined += o.unrefined;
+        self.branch_discontinuities += o.branch_discontinuities;
+    }
+}
+
+/// Counts in summary.json: everything here is the same for any thread count,
+/// shard layout or resumption.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Counts {
+    /// Rows of roots.csv.
+    pub roots: u64,
+    /// Work of the grid solves (including the number of cells).
+    #[serde(flatten)]
+    pub work: WorkStats,
+    /// Work of the band analysis.
+    #[serde(flatten)]
+    pub bands: BandStats,
+}
+
+/// The volatile part of summary.json (differs between runs of the same sweep).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunInfo {
+    /// Wall-clock time of this run, s.
+    pub wall_time_s: f64,
+    /// Of which: solving the grid cells (including thermal rates), s.
+    pub grid_s: f64,
+    /// Band edges, peaks and continuity checks, s (overlapping the
+    /// writing of roots.csv).
+    pub bands_s: f64,
+    /// Writing the result files, s, counted from the end of the grid.
+    pub write_s: f64,
+    /// Worker threads.
+    pub threads: usize,
+    /// Units taken from checkpoints of an interrupted run.
+    pub resumed_units: usize,
+}
+
+/// The sweep section of summary.json.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepInfo {
+    /// Sweep name.
+    pub name: String,
+    /// SHA-256 of the sweep file.
+    pub file_sha256: String,
+    /// The sweep file as given (its keys in file-format order).
+    pub definition: serde_json::Value,
+    /// Number of speeds.
+    pub speeds: usize,
+    /// First and last speed, Hz.
+    pub speed_range_hz: [f64; 2],
+    /// Number of hot-spot numbers.
+    pub hot_spot_numbers: usize,
+    /// Fingerprint of everything that determines the results.
+    pub fingerprint: String,
+}
+
+/// One undamped natural mode of the parameter set (Table 3), for charts.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct NaturalModeDoc {
+    /// Natural frequency, Hz.
+    pub frequency_hz: f64,
+    /// Shape (x1, x2, x3), normalised to x1 = 1.
+    pub shape: [f64; 3],
+}
+
+/// summary.json.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// [`SCHEMA_VERSION`].
+    pub schema_version: u32,
+    /// `judder <version>`.
+    pub program: String,
+    /// The sweep as given, with its file hash and grid size.
+    pub sweep: SweepInfo,
+    /// The resolved parameters (every key, parameter-file format).
+    pub params: judder_io::ParamsDocument,
+    /// Undamped natural modes of those parameters (Table 3).
+    pub natural_modes: Vec<NaturalModeDoc>,
+    /// Deterministic counts.
+    pub counts: Counts,
+    /// Wall time and threads of this run.
+    pub run: RunInfo,
+}
+
+impl Summary {
+    /// Reads `dir/summary.json`, checking its schema version.
+    pub fn read(dir: &Path) -> Result<Self, ResultsError> {
+        let path = dir.join(SUMMARY_JSON);
+        let summary: Summary = read_json(&path)?;
+        check_schema(&path, summary.schema_version, SCHEMA_VERSION)?;
+        Ok(summary)
+    }
+}
+
+/// One grid cell of a checkpoint: the thermal roots of strip N at one speed.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Cell {
+    /// Index into the sweep's speeds.
+    pub speed_index: u32,
+    /// Hot-spot number N.
+    pub hot_spots: u32,
+    /// Whether the strip's root count is certified and all its roots found.
+    pub certified: bool,
+    /// The anti-phase thermal root s = [σ, Im s], if in the region.
+    pub anti_phase: Option<[f64; 2]>,
+    /// The in-phase thermal root, if in the region.
+    pub in_phase: Option<[f64; 2]>,
+    /// σ of the rightmost mechanical root of the strip, if any.
+    pub mechanical_sigma: Option<f64>,
+}
+
+impl Cell {
+    /// The root s = [σ, Im s] of a thermal branch.
+    pub fn root(&self, branch: Branch) -> Option<[f64; 2]> {
+        match branch {
+            Branch::AntiPhase => self.anti_phase,
+            Branch::InPhase => self.in_phase,
+            Branch::Mechanical => None,
+        }
+    }
+}
+
+/// The results of one unit of a sweep.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct UnitResult {
+    /// Global unit index in the run's plan.
+    pub index: usize,
+    /// Cells ordered by hot-spot number, then speed.
+    pub cells: Vec<Cell>,
+    /// α, β at each of the unit's speeds in the thermal-rates mode (empty
+    /// with fixed rates).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub rates: Vec<[f64; 2]>,
+    /// Work done.
+    pub stats: WorkStats,
+}
+
+/// A unit's checkpoint file, written as soon as the unit is done.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Checkpoint {
+    /// The sweep's fingerprint: a checkpoint of another sweep is ignored.
+    pub fingerprint: String,
+    /// The unit's results.
+    pub unit: UnitResult,
+}

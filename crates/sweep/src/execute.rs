@@ -1,0 +1,58 @@
+//! Computing the units of a plan into a checkpoint store.
+
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+
+use rayon::prelude::*;
+
+use crate::SweepError;
+use crate::compute::compute_unit;
+use crate::plan::{Plan, UnitId};
+use crate::store::{Store, unit_rows};
+
+/// What [`execute`] did.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct ExecuteReport {
+    /// Units computed now.
+    pub computed_units: usize,
+    /// Units taken from valid checkpoints of an earlier run (`resume`).
+    pub resumed_units: usize,
+}
+
+/// Computes the units `selection` of `plan` on the current rayon pool and
+/// saves each into `store` as soon as it is done; with `resume`, a unit with
+/// a valid checkpoint is taken from it instead (its rows rewritten from the
+/// checkpoint, never trusted from disk). Nothing is kept in memory.
+/// `progress` is called with the number of cells done so far, from any
+/// thread.
+pub fn execute(
+    plan: &Plan,
+    selection: &[UnitId],
+    store: &Store,
+    resume: bool,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<ExecuteReport, SweepError> {
+    let done = AtomicU64::new(0);
+    let resumed = AtomicUsize::new(0);
+    selection.par_iter().with_max_len(1).try_for_each(|&unit| {
+        let map = &plan.maps()[unit.map];
+        let result = match resume.then(|| store.load(plan, unit)).flatten() {
+            Some(result) => {
+                resumed.fetch_add(1, Ordering::Relaxed);
+                let (rows, _) = unit_rows(plan, unit, &result);
+                judder_io::atomic_write_unsynced(&store.rows_path(result.index), &rows)?;
+                result
+            }
+            None => {
+                let result = compute_unit(map, unit)?;
+                let (rows, _) = unit_rows(plan, unit, &result);
+                store.save(plan, unit, &result, &rows)?;
+                result
+            }
+        };
+        let cells = result.cells.len() as u64;
+        progress(done.fetch_add(cells, Ordering::Relaxed) + cells);
+        Ok::<(), SweepError>(())
+    })?;
+    let resumed_units = resumed.into_inner();
+    Ok(ExecuteReport { computed_units: selection.len() - resumed_units, resumed_units })
+}

@@ -1,0 +1,146 @@
+//! The checkpoint store of a run: one checkpoint and one block of roots.csv
+//! rows per finished unit, in a directory (`DIR/.partial`).
+//!
+//! A unit's rows are written first, then its checkpoint, whose presence
+//! marks the unit done. Both are renamed into place but not fsynced: a
+//! checkpoint lost to a power cut is recomputed, a damaged one fails its
+//! checks and is recomputed, and the rows of a resumed unit are always
+//! rewritten from its checkpoint's cells.
+
+use std::path::{Path, PathBuf};
+
+use judder_results::{Checkpoint, RootRow, UnitResult, rows_block};
+
+use crate::SweepError;
+use crate::plan::{Plan, UnitId};
+
+/// Name of the checkpoint directory inside an output directory.
+pub const CHECKPOINT_DIR: &str = ".partial";
+
+/// A directory of unit checkpoints.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Store {
+    dir: PathBuf,
+}
+
+fn write_error(path: &Path, source: std::io::Error) -> SweepError {
+    SweepError::Io(judder_io::IoError::Write { path: path.to_owned(), source })
+}
+
+impl Store {
+    /// The store of the output directory `out`: `out/.partial`.
+    pub fn in_dir(out: &Path) -> Self {
+        Self { dir: out.join(CHECKPOINT_DIR) }
+    }
+
+    /// The checkpoint directory.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// Path of the checkpoint of the unit with global index `global`.
+    pub fn checkpoint_path(&self, global: usize) -> PathBuf {
+        self.dir.join(format!("unit-{global:06}.json"))
+    }
+
+    /// Path of the roots.csv rows of the unit with global index `global`.
+    pub fn rows_path(&self, global: usize) -> PathBuf {
+        self.dir.join(format!("unit-{global:06}.csv"))
+    }
+
+    /// Makes the store ready for a run: with `resume`, keeps what is there;
+    /// otherwise a store holding checkpoints is refused unless `restart`
+    /// (finished work is never thrown away by accident), and emptied.
+    pub fn prepare(&self, resume: bool, restart: bool) -> Result<(), SweepError> {
+        if !resume && self.dir.exists() {
+            let checkpoints = std::fs::read_dir(&self.dir).map_err(|e| write_error(&self.dir, e))?.count();
+            if checkpoints > 0 && !restart {
+                return Err(SweepError::Interrupted { dir: self.dir.clone(), checkpoints });
+            }
+            std::fs::remove_dir_all(&self.dir).map_err(|e| write_error(&self.dir, e))?;
+        }
+        std::fs::create_dir_all(&self.dir).map_err(|e| write_error(&self.dir, e))
+    }
+
+    /// Saves a finished unit: its rows, then its checkpoint.
+    pub fn save(
+        &self,
+        plan: &Plan,
+        unit: UnitId,
+        result: &UnitResult,
+        rows: &[u8],
+    ) -> Result<(), SweepError> {
+        let map = &plan.maps()[unit.map];
+        let global = map.first_unit() + unit.index;
+        std::fs::create_dir_all(&self.dir).map_err(|e| write_error(&self.dir, e))?;
+        judder_io::atomic_write_unsynced(&self.rows_path(global), rows)?;
+        let checkpoint = Checkpoint { fingerprint: map.fingerprint().to_owned(), unit: result.clone() };
+        let text = serde_json::to_string(&checkpoint).expect("checkpoints serialise");
+        judder_io::atomic_write_unsynced(&self.checkpoint_path(global), text.as_bytes())?;
+        Ok(())
+    }
+
+    /// The checkpoint of `unit` if it exists, belongs to this plan's map
+    /// (fingerprint) and has the unit's shape (index, cells, speeds, hot-spot
+    /// numbers, rates); None otherwise, so that the unit is recomputed.
+    pub fn load(&self, plan: &Plan, unit: UnitId) -> Option<UnitResult> {
+        let map = &plan.maps()[unit.map];
+        let global = map.first_unit() + unit.index;
+        let bytes =
+            judder_io::read_capped(&self.checkpoint_path(global), judder_results::MAX_JSON_BYTES).ok()?;
+        let checkpoint: Checkpoint = serde_json::from_slice(&bytes).ok()?;
+        let result = checkpoint.unit;
+        let def = map.def();
+        let speeds = map.unit_speeds(unit.index);
+        let strips = def.hot_spots();
+        let shape_ok = checkpoint.fingerprint == map.fingerprint()
+            && result.index == global
+            && result.cells.len() == speeds.len() * strips.len()
+            && result.cells.iter().enumerate().all(|(i, cell)| {
+                let (strip, k) = (i / speeds.len(), i % speeds.len());
+                cell.hot_spots == strips[strip] && cell.speed_index as usize == speeds.start + k
+            })
+            && match def.rates() {
+                crate::RatesSpec::Fixed { .. } => result.rates.is_empty(),
+                crate::RatesSpec::Thermal { .. } => result.rates.len() == speeds.len(),
+            };
+        shape_ok.then_some(result)
+    }
+
+    /// Removes the store and everything in it.
+    pub fn remove(&self) -> Result<(), SweepError> {
+        std::fs::remove_dir_all(&self.dir).map_err(|e| write_error(&self.dir, e))
+    }
+}
+
+/// The rows of roots.csv of one unit, in file order (speed, then hot spots,
+/// then branch; `anti-phase` before `in-phase`), and their number. A unit
+/// covers consecutive speeds, so its rows are one contiguous block of the
+/// file.
+pub fn unit_rows(plan: &Plan, unit: UnitId, result: &UnitResult) -> (Vec<u8>, u64) {
+    let def = plan.maps()[unit.map].def();
+    let strips = def.hot_spots().len();
+    let per_strip = result.cells.len() / strips.max(1);
+    let mut rows = Vec::with_capacity(result.cells.len() * 2);
+    for j in 0..per_strip {
+        for strip in 0..strips {
+            let cell = &result.cells[strip * per_strip + j];
+            let speed = def.speeds().at(cell.speed_index as usize);
+            for branch in crate::bands::THERMAL_BRANCHES {
+                if let Some([sigma, im]) = cell.root(branch) {
+                    rows.push(RootRow {
+                        speed_hz: speed,
+                        hot_spots: cell.hot_spots,
+                        branch,
+                        sigma,
+                        im,
+                        growth_per_s: sigma * std::f64::consts::TAU * speed,
+                        frequency_hz: im * speed,
+                        certified: cell.certified,
+                    });
+                }
+            }
+        }
+    }
+    (rows_block(&rows), rows.len() as u64)
+}
