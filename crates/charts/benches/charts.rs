@@ -1,32 +1,36 @@
-//! Drawing every chart of the paper sweep (issue 6 target: ≤ 2 s for all of
-//! them): reading the results (55 MB of roots.csv), and rendering each chart
-//! as SVG and PNG, as `judder plot DIR` does, and each chart alone.
+//! Drawing every chart of a paper-sized sweep (issue 6 target: ≤ 2 s for all
+//! of them): reading the results (~55 MB of roots.csv), and rendering each
+//! chart as SVG and PNG, as `judder plot DIR` does, and each chart alone.
 //!
-//! The paper sweep is run once in the setup (~7 s on 2 cores) unless
-//! JUDDER_BENCH_SWEEP_DIR names a directory that already holds its results.
+//! JUDDER_BENCH_SWEEP_DIR may name a directory holding the results of
+//! `judder sweep` of the paper sweep; otherwise the setup writes a synthetic
+//! sweep of the same grid (9001 speeds 10–100 Hz × n = 1..30) with the test
+//! fixtures, so this crate needs no sweep driver.
+
+#[path = "../tests/common/mod.rs"]
+mod common;
 
 use std::hint::black_box;
 use std::path::PathBuf;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use judder_charts::{Format, PlotOptions, Results, figures, plot_directory};
-use judder_sweep::{RunOptions, paper_sweep, run_sweep};
 
 fn paper_results() -> (Option<tempfile::TempDir>, PathBuf) {
     if let Some(dir) = std::env::var_os("JUDDER_BENCH_SWEEP_DIR") {
         return (None, PathBuf::from(dir));
     }
     let tmp = tempfile::tempdir().expect("a temporary directory");
-    let dir = tmp.path().join("paper-fig6");
-    let options = RunOptions {
-        out_dir: dir.clone(),
-        resume: false,
-        restart: false,
-        threads: 0,
-        max_cells: u64::MAX,
-        force: true,
+    let sweep = common::SweepFixture {
+        name: "paper-fig6".into(),
+        from_hz: 10.0,
+        to_hz: 100.0,
+        step_hz: 0.01,
+        hot_spots: 1..=30,
+        ..common::SweepFixture::small()
     };
-    run_sweep(&paper_sweep(), &options, &|_| {}).expect("the paper sweep runs");
+    sweep.write(tmp.path());
+    let dir = tmp.path().to_owned();
     (Some(tmp), dir)
 }
 

@@ -5,30 +5,9 @@ use thiserror::Error;
 /// Why charts or a report cannot be made. Every variant names the file.
 #[derive(Debug, Error)]
 pub enum ChartError {
-    /// A result file cannot be read.
-    #[error("cannot read {path}: {source}")]
-    Read {
-        /// The file.
-        path: PathBuf,
-        /// Why.
-        source: std::io::Error,
-    },
-    /// A result file is malformed (wrong header, a bad number, bad JSON…).
-    #[error("{path}: {message}")]
-    Malformed {
-        /// The file.
-        path: PathBuf,
-        /// What is wrong, with the line where there is one.
-        message: String,
-    },
-    /// A file that belongs with the others of its run is missing.
-    #[error("{path} is missing: {reason}")]
-    Missing {
-        /// The missing file.
-        path: PathBuf,
-        /// Which file needs it.
-        reason: String,
-    },
+    /// A result file is missing, unreadable or malformed.
+    #[error(transparent)]
+    Results(#[from] judder_results::ResultsError),
     /// The directory holds no results at all.
     #[error(
         "{dir}: no results to plot (expected roots.csv of judder sweep, thermal.csv of judder thermal or waveform.csv of judder simulate)"
@@ -54,16 +33,10 @@ impl ChartError {
     /// Whether the error lies in the input (missing or malformed result
     /// files) rather than in drawing or writing.
     pub fn is_input(&self) -> bool {
-        matches!(
-            self,
-            ChartError::Read { .. }
-                | ChartError::Malformed { .. }
-                | ChartError::Missing { .. }
-                | ChartError::NoResults { .. }
-        )
-    }
-
-    pub(crate) fn malformed(path: impl Into<PathBuf>, message: impl Into<String>) -> Self {
-        ChartError::Malformed { path: path.into(), message: message.into() }
+        match self {
+            ChartError::Results(e) => e.is_input(),
+            ChartError::NoResults { .. } => true,
+            ChartError::Draw { .. } | ChartError::Write(_) => false,
+        }
     }
 }

@@ -30,10 +30,7 @@ mod raster;
 mod report;
 mod style;
 
-pub use data::{
-    HotSpotRow, ProfileRow, RatesRow, Results, RevolutionRow, RootPoint, Series, SimData, SimLinear,
-    SimSummary, SimWindow, SpectrumRow, SweepData, ThermalData, ThermalRow, WaveformRow,
-};
+pub use data::{Results, Series, SimData, SweepData, ThermalData};
 pub use error::ChartError;
 pub use figure::{Figure, Format, Size};
 pub use figures::{Branches, PlotOptions, figures};

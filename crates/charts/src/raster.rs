@@ -25,6 +25,15 @@ fn font() -> Option<&'static FontRef<'static>> {
     FONT.get_or_init(|| FontRef::try_from_slice(DEJAVU_SANS).ok()).as_ref()
 }
 
+/// Methods of [`DrawingBackend`] passed on to the bitmap backend unchanged.
+macro_rules! delegate {
+    ($(fn $name:ident $(<$($generic:ident: $bound:path),*>)? (&mut self $(, $arg:ident: $ty:ty)*);)*) => {
+        $(fn $name $(<$($generic: $bound),*>)? (&mut self $(, $arg: $ty)*) -> Result<(), Error<'a>> {
+            self.0.$name($($arg),*)
+        })*
+    };
+}
+
 /// plotters' bitmap backend, with [`Raster::draw_text`] replaced.
 pub(crate) struct Raster<'a>(pub BitMapBackend<'a>);
 
@@ -37,65 +46,16 @@ impl<'a> DrawingBackend for Raster<'a> {
         self.0.get_size()
     }
 
-    fn ensure_prepared(&mut self) -> Result<(), Error<'a>> {
-        self.0.ensure_prepared()
-    }
-
-    fn present(&mut self) -> Result<(), Error<'a>> {
-        self.0.present()
-    }
-
-    fn draw_pixel(&mut self, point: BackendCoord, color: BackendColor) -> Result<(), Error<'a>> {
-        self.0.draw_pixel(point, color)
-    }
-
-    fn draw_line<S: BackendStyle>(
-        &mut self,
-        from: BackendCoord,
-        to: BackendCoord,
-        style: &S,
-    ) -> Result<(), Error<'a>> {
-        self.0.draw_line(from, to, style)
-    }
-
-    fn draw_rect<S: BackendStyle>(
-        &mut self,
-        upper_left: BackendCoord,
-        bottom_right: BackendCoord,
-        style: &S,
-        fill: bool,
-    ) -> Result<(), Error<'a>> {
-        self.0.draw_rect(upper_left, bottom_right, style, fill)
-    }
-
-    fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
-        &mut self,
-        path: I,
-        style: &S,
-    ) -> Result<(), Error<'a>> {
-        self.0.draw_path(path, style)
-    }
-
-    fn draw_circle<S: BackendStyle>(
-        &mut self,
-        center: BackendCoord,
-        radius: u32,
-        style: &S,
-        fill: bool,
-    ) -> Result<(), Error<'a>> {
-        self.0.draw_circle(center, radius, style, fill)
-    }
-
-    fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
-        &mut self,
-        vert: I,
-        style: &S,
-    ) -> Result<(), Error<'a>> {
-        self.0.fill_polygon(vert, style)
-    }
-
-    fn blit_bitmap(&mut self, pos: BackendCoord, size: (u32, u32), src: &[u8]) -> Result<(), Error<'a>> {
-        self.0.blit_bitmap(pos, size, src)
+    delegate! {
+        fn ensure_prepared(&mut self);
+        fn present(&mut self);
+        fn draw_pixel(&mut self, point: BackendCoord, color: BackendColor);
+        fn draw_line<S: BackendStyle>(&mut self, from: BackendCoord, to: BackendCoord, style: &S);
+        fn draw_rect<S: BackendStyle>(&mut self, a: BackendCoord, b: BackendCoord, style: &S, fill: bool);
+        fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(&mut self, path: I, style: &S);
+        fn draw_circle<S: BackendStyle>(&mut self, centre: BackendCoord, r: u32, style: &S, fill: bool);
+        fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(&mut self, vert: I, style: &S);
+        fn blit_bitmap(&mut self, pos: BackendCoord, size: (u32, u32), src: &[u8]);
     }
 
     fn draw_text<S: BackendTextStyle>(

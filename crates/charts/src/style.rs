@@ -70,6 +70,9 @@ pub(crate) const GRID: RGBColor = RGBColor(0xdd, 0xdd, 0xdd);
 pub(crate) const MUTED: RGBColor = RGBColor(0x8a, 0x8a, 0x8a);
 /// Missing data in maps.
 pub(crate) const MISSING: RGBColor = RGBColor(0xbb, 0xbb, 0xbb);
+/// Cells whose strip could not be certified: a neutral grey darker than
+/// [`MISSING`] and apart from every colour of the diverging scale.
+pub(crate) const UNCERTIFIED: RGBColor = RGBColor(0x73, 0x73, 0x73);
 /// The first and second series of a two-line chart (inner and outer face).
 pub(crate) const PAIR: [RGBColor; 2] = [RGBColor(0x1f, 0x5f, 0xa8), RGBColor(0xd6, 0x45, 0x1b)];
 
@@ -100,14 +103,18 @@ fn hsl(hue: f64, s: f64, l: f64) -> RGBColor {
     RGBColor(byte(r), byte(g), byte(b))
 }
 
-/// Linear interpolation through evenly spaced colour stops, t in [0, 1].
-fn ramp(stops: &[RGBColor], t: f64) -> RGBColor {
+/// Linear interpolation through evenly spaced colour stops (0xRRGGBB),
+/// t in [0, 1].
+fn ramp(stops: &[u32], t: f64) -> RGBColor {
     let t = t.clamp(0.0, 1.0) * (stops.len() - 1) as f64;
     let k = (t.floor() as usize).min(stops.len() - 2);
     let u = t - k as f64;
     let (a, b) = (stops[k], stops[k + 1]);
-    let mix = |x: u8, y: u8| (f64::from(x) + u * (f64::from(y) - f64::from(x))).round() as u8;
-    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+    let mix = |shift: u32| {
+        let (x, y) = (f64::from((a >> shift) & 0xff), f64::from((b >> shift) & 0xff));
+        (x + u * (y - x)).round() as u8
+    };
+    RGBColor(mix(16), mix(8), mix(0))
 }
 
 /// Steps of the diverging scale on each side of zero.
@@ -125,30 +132,14 @@ pub(crate) fn diverging_level(value: f64, limit: f64) -> i32 {
 /// Colour of a diverging-scale step: ColorBrewer RdBu, blue below zero,
 /// near-white at zero, red above.
 pub(crate) fn diverging_colour(level: i32) -> RGBColor {
-    const RD_BU: [RGBColor; 7] = [
-        RGBColor(0x21, 0x66, 0xac),
-        RGBColor(0x67, 0xa9, 0xcf),
-        RGBColor(0xd1, 0xe5, 0xf0),
-        RGBColor(0xf7, 0xf7, 0xf7),
-        RGBColor(0xfd, 0xdb, 0xc7),
-        RGBColor(0xef, 0x8a, 0x62),
-        RGBColor(0xb2, 0x18, 0x2b),
-    ];
+    const RD_BU: [u32; 7] = [0x2166ac, 0x67a9cf, 0xd1e5f0, 0xf7f7f7, 0xfddbc7, 0xef8a62, 0xb2182b];
     ramp(&RD_BU, 0.5 + 0.5 * f64::from(level) / f64::from(DIVERGING_STEPS))
 }
 
 /// Sequential scale for positive values, t in [0, 1]: ColorBrewer YlOrRd,
 /// pale (but visible on white) at 0, dark red at 1.
 pub(crate) fn sequential_colour(t: f64) -> RGBColor {
-    const YL_OR_RD: [RGBColor; 7] = [
-        RGBColor(0xfe, 0xe8, 0x9a),
-        RGBColor(0xfe, 0xd9, 0x76),
-        RGBColor(0xfe, 0xb2, 0x4c),
-        RGBColor(0xfd, 0x8d, 0x3c),
-        RGBColor(0xfc, 0x4e, 0x2a),
-        RGBColor(0xe3, 0x1a, 0x1c),
-        RGBColor(0x80, 0x00, 0x26),
-    ];
+    const YL_OR_RD: [u32; 7] = [0xfee89a, 0xfed976, 0xfeb24c, 0xfd8d3c, 0xfc4e2a, 0xe31a1c, 0x800026];
     ramp(&YL_OR_RD, t)
 }
 

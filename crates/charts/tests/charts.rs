@@ -8,12 +8,14 @@ use judder_charts::{
     plot_directory,
 };
 
-use common::{SMALL_SWEEP, png_size, sim_into, sweep_into, thermal_into};
+use common::{SweepFixture, png_size, sim_into, thermal_into};
+use judder_results::ResultsError;
 
-/// A directory with a small sweep, a thermal run and a simulation.
+/// A directory with a small thermal-rates sweep, a thermal run and a
+/// simulation.
 fn everything() -> tempfile::TempDir {
     let dir = tempfile::tempdir().unwrap();
-    sweep_into(dir.path(), SMALL_SWEEP);
+    SweepFixture { thermal_rates: true, ..SweepFixture::small() }.write(dir.path());
     thermal_into(dir.path());
     sim_into(dir.path());
     dir
@@ -36,6 +38,7 @@ fn every_chart_is_well_formed_svg_and_a_png_of_its_size() {
             "stability-map",
             "stability-map-anti-phase",
             "campbell",
+            "sweep-rates",
             "fig2-surface-temperature",
             "fig3-mean-temperature",
             "fig4-thickness",
@@ -63,6 +66,9 @@ fn every_chart_is_well_formed_svg_and_a_png_of_its_size() {
             root.descendants().filter(|n| n.has_tag_name("text")).filter_map(|n| n.text()).collect();
         assert!(texts.contains(figure.title()), "{}: title missing", figure.name());
         assert!(!figure.caption().is_empty());
+        for text in [figure.title(), figure.caption()] {
+            assert!(!text.contains(['{', '}']), "{}: template not filled: {text}", figure.name());
+        }
 
         let png = figure.render(Format::Png).unwrap();
         assert_eq!(png_size(&png), (1000, 640), "{}", figure.name());
@@ -99,7 +105,7 @@ fn hex(n: u32, range: (u32, u32)) -> String {
 #[test]
 fn fig6_draws_one_curve_per_hot_spot_number() {
     let dir = tempfile::tempdir().unwrap();
-    sweep_into(dir.path(), SMALL_SWEEP);
+    SweepFixture::small().write(dir.path());
     let results = Results::load(dir.path()).unwrap();
     let range = results.sweep.as_ref().unwrap().hot_spot_range();
     assert_eq!(range, (9, 11));
@@ -128,7 +134,7 @@ fn fig6_draws_one_curve_per_hot_spot_number() {
 #[test]
 fn the_stability_map_draws_the_zero_contour_of_the_anti_phase_roots() {
     let dir = tempfile::tempdir().unwrap();
-    sweep_into(dir.path(), SMALL_SWEEP);
+    SweepFixture::small().write(dir.path());
     let results = Results::load(dir.path()).unwrap();
     let map = figures_of(&results, "stability-map-anti-phase");
     let svg = svg_of(&map);
@@ -159,11 +165,11 @@ fn plot_directory_writes_every_chart_in_each_format() {
     let options = PlotOptions { formats: vec![Format::Png], ..PlotOptions::default() };
     let outcome = plot_directory(dir.path(), &options).unwrap();
     assert_eq!(outcome.charts_dir, dir.path().join("charts"));
-    assert_eq!(outcome.written.len(), 12);
+    assert_eq!(outcome.written.len(), 13);
     assert!(outcome.written.iter().all(|p| p.extension().unwrap() == "png" && p.exists()));
     let first = std::fs::read(&outcome.written[0]).unwrap();
     let again = plot_directory(dir.path(), &PlotOptions::default()).unwrap();
-    assert_eq!(again.written.len(), 24);
+    assert_eq!(again.written.len(), 26);
     assert_eq!(std::fs::read(dir.path().join("charts/fig6-growth.png")).unwrap(), first);
     let leftovers = std::fs::read_dir(&outcome.charts_dir)
         .unwrap()
@@ -179,17 +185,22 @@ fn missing_and_malformed_results_are_input_errors_naming_the_file() {
     assert!(err.to_string().contains(&dir.path().display().to_string()));
 
     let err = Results::load(&dir.path().join("nowhere")).unwrap_err();
-    assert!(matches!(err, ChartError::Read { .. }) && err.is_input(), "{err}");
+    assert!(matches!(err, ChartError::Results(ResultsError::Read { .. })) && err.is_input(), "{err}");
 
-    sweep_into(dir.path(), SMALL_SWEEP);
+    SweepFixture::small().write(dir.path());
     let roots = dir.path().join("roots.csv");
     let text = std::fs::read_to_string(&roots).unwrap();
     std::fs::write(&roots, text.replacen("anti-phase", "sideways", 1)).unwrap();
     let err = Results::load(dir.path()).unwrap_err();
     let message = err.to_string();
     assert!(err.is_input() && message.contains("roots.csv") && message.contains("line 2"), "{message}");
+    // The σ of the first in-phase row (line 3) is not a number.
     std::fs::write(&roots, text.replace(",in-phase,", ",in-phase,x")).unwrap();
-    assert!(Results::load(dir.path()).unwrap_err().to_string().contains("is not a finite number"));
+    let message = Results::load(dir.path()).unwrap_err().to_string();
+    assert!(
+        message.contains("roots.csv") && message.contains("line 3") && message.contains("sigma"),
+        "{message}"
+    );
     std::fs::write(&roots, &text).unwrap();
 
     let summary = dir.path().join("summary.json");
@@ -197,12 +208,17 @@ fn missing_and_malformed_results_are_input_errors_naming_the_file() {
     let err = Results::load(dir.path()).unwrap_err();
     assert!(err.is_input() && err.to_string().contains("summary.json"), "{err}");
     std::fs::remove_file(&summary).unwrap();
-    let err = Results::load(dir.path()).unwrap_err();
-    assert!(matches!(err, ChartError::Missing { .. }) && err.to_string().contains("summary.json"), "{err}");
+    assert_missing(Results::load(dir.path()), "summary.json");
 
     std::fs::remove_file(&roots).unwrap();
-    let err = Results::load(dir.path()).unwrap_err();
-    assert!(matches!(err, ChartError::Missing { .. }) && err.to_string().contains("roots.csv"), "{err}");
+    assert_missing(Results::load(dir.path()), "roots.csv");
+}
+
+/// `loaded` failed because the file `name` is missing, and says so.
+fn assert_missing(loaded: Result<Results, ChartError>, name: &str) {
+    let err = loaded.unwrap_err();
+    assert!(matches!(err, ChartError::Results(ResultsError::Missing { .. })), "{err}");
+    assert!(err.is_input() && err.to_string().contains(name), "{err}");
 }
 
 #[test]
@@ -216,6 +232,97 @@ fn malformed_thermal_and_simulation_files_are_named() {
     let dir = tempfile::tempdir().unwrap();
     sim_into(dir.path());
     std::fs::remove_file(dir.path().join("hotspots.csv")).unwrap();
-    let err = Results::load(dir.path()).unwrap_err();
-    assert!(matches!(err, ChartError::Missing { .. }) && err.to_string().contains("hotspots.csv"), "{err}");
+    assert_missing(Results::load(dir.path()), "hotspots.csv");
+}
+
+/// The cells of the small sweep (speed index, n) written uncertified: at
+/// 41.0–41.25 Hz for n = 10 (across its growth peak), the first three
+/// speeds for n = 11, and 42.0–42.45 Hz for n = 9.
+fn uncertified_cells() -> Vec<(usize, u32)> {
+    let mut cells: Vec<(usize, u32)> = (40..46).map(|k| (k, 10)).collect();
+    cells.extend((0..3).map(|k| (k, 11)));
+    cells.extend((60..70).map(|k| (k, 9)));
+    cells
+}
+
+/// The hollow markers (`<circle fill="none">`) of an SVG in `stroke`.
+fn hollow_circles(svg: &str, stroke: &str) -> usize {
+    let doc = roxmltree::Document::parse(svg).unwrap();
+    doc.descendants()
+        .filter(|n| n.has_tag_name("circle") && n.attribute("fill") == Some("none"))
+        .filter(|n| n.attribute("stroke").is_some_and(|s| s.eq_ignore_ascii_case(stroke)))
+        .count()
+}
+
+#[test]
+fn uncertified_cells_are_drawn_grey_with_a_key_entry() {
+    const GREY: &str = "#737373";
+    let dir = tempfile::tempdir().unwrap();
+    SweepFixture { uncertified: uncertified_cells(), ..SweepFixture::small() }.write(dir.path());
+    let results = Results::load(dir.path()).unwrap();
+    let clean = tempfile::tempdir().unwrap();
+    SweepFixture::small().write(clean.path());
+    let certified = Results::load(clean.path()).unwrap();
+
+    // The map: grey cells and the key entry; none in a certified sweep.
+    for name in ["stability-map", "stability-map-anti-phase"] {
+        let svg = svg_of(&figures_of(&results, name));
+        let grey = format!("fill=\"{GREY}\"");
+        assert!(svg.to_uppercase().contains(&grey.to_uppercase()), "{name}: no grey cell");
+        assert!(svg.contains(">\nnot certified\n<"), "{name}: no key entry");
+        let svg = svg_of(&figures_of(&certified, name));
+        assert!(
+            !svg.to_uppercase().contains(&grey.to_uppercase()) && !svg.contains("not certified"),
+            "{name}"
+        );
+    }
+    // Fig. 6: a hollow grey marker per uncertified root (both branches of
+    // each cell) plus the key's, and the n = 10 curve broken around them.
+    let svg = svg_of(&figures_of(&results, "fig6-growth"));
+    assert_eq!(hollow_circles(&svg, GREY), 2 * uncertified_cells().len() + 1);
+    assert!(svg.contains(">\nnot certified\n<"));
+    let anti_phase = PlotOptions { branches: Branches::AntiPhase, ..PlotOptions::default() };
+    let anti_phase_svg = svg_of(&figures(&results, &anti_phase)[0]);
+    let curves = polylines(&anti_phase_svg);
+    let anti_phase_10: Vec<usize> =
+        curves.iter().filter(|(c, ..)| *c == hex(10, (9, 11))).map(|l| l.2).collect();
+    assert_eq!(anti_phase_10, [40, 55], "the n = 10 curve around its uncertified cells");
+    let svg = svg_of(&figures_of(&certified, "fig6-growth"));
+    assert_eq!(hollow_circles(&svg, GREY), 0);
+    assert!(!svg.contains("not certified"));
+    // The Campbell diagram: the unstable uncertified roots hollow and grey.
+    let svg = svg_of(&figures_of(&results, "campbell"));
+    assert!(hollow_circles(&svg, GREY) > 1 && svg.contains(">\nnot certified\n<"));
+    let svg = svg_of(&figures_of(&certified, "campbell"));
+    assert!(hollow_circles(&svg, GREY) == 0 && !svg.contains("not certified"));
+}
+
+#[test]
+fn the_sweep_fixture_is_consistent() {
+    // The bands of the fixture agree with its rows, so the charts' tests
+    // check the charts against what a sweep would write.
+    let sweep = SweepFixture::small();
+    let rows = sweep.rows();
+    assert_eq!(rows.len(), 101 * 3 * 2);
+    for band in sweep.bands() {
+        let series = rows.iter().filter(|r| r.hot_spots == band.hot_spots && r.branch.name() == band.branch);
+        for row in series {
+            let inside = band.unstable.iter().any(|i| {
+                i.from_hz.is_none_or(|f| row.speed_hz > f) && i.to_hz.is_none_or(|t| row.speed_hz < t)
+            });
+            assert_eq!(
+                inside,
+                row.growth_per_s > 0.0,
+                "n = {} {} at {} Hz",
+                band.hot_spots,
+                band.branch,
+                row.speed_hz
+            );
+        }
+    }
+    let n10 = sweep.bands().into_iter().find(|b| b.hot_spots == 10 && b.branch == "anti-phase").unwrap();
+    let peak = n10.peak.unwrap();
+    assert_eq!(n10.peaks, [peak]);
+    assert!((peak.speed_hz - 41.39).abs() < 1e-3 && (peak.frequency_hz - 414.14).abs() < 1e-6, "{peak:?}");
+    assert!(n10.unstable.len() == 1 && n10.unstable[0].to_hz.is_none());
 }

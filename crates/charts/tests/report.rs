@@ -7,7 +7,7 @@ use std::time::{Duration, SystemTime};
 
 use judder_charts::{ImageFormat, PlotOptions, ReportOptions, Results, render_report, write_report};
 
-use common::{SMALL_SWEEP, sim_into, sweep_into};
+use common::{SweepFixture, sim_into};
 
 fn options(images: ImageFormat) -> ReportOptions {
     ReportOptions { plot: PlotOptions::default(), images, program: "judder test".into() }
@@ -18,7 +18,7 @@ const NOW: Duration = Duration::from_secs(1_765_624_264);
 #[test]
 fn the_report_has_every_band_row_and_no_external_reference() {
     let dir = tempfile::tempdir().unwrap();
-    sweep_into(dir.path(), SMALL_SWEEP);
+    SweepFixture::small().write(dir.path());
     sim_into(dir.path());
     let results = Results::load(dir.path()).unwrap();
     let html = render_report(&results, &options(ImageFormat::Png), SystemTime::UNIX_EPOCH + NOW).unwrap();
@@ -44,7 +44,7 @@ fn the_report_has_every_band_row_and_no_external_reference() {
     // Provenance.
     let summary = &results.sweep.as_ref().unwrap().summary;
     assert!(html.contains(&summary.sweep.file_sha256));
-    assert!(html.contains("judder test on 2025-12-13 11:11:04 UTC"));
+    assert!(html.contains("judder test on 2025-12-13T11:11:04Z"), "the report's date");
     assert!(html.contains(&format!("{:.2} s on 1 thread", summary.run.wall_time_s)));
     // Every chart inline, nothing fetched.
     assert_eq!(html.matches("<img ").count(), 12 - 4);
@@ -61,8 +61,18 @@ fn the_report_has_every_band_row_and_no_external_reference() {
 #[test]
 fn changed_parameters_are_highlighted() {
     let dir = tempfile::tempdir().unwrap();
-    let sweep = r#"{"name": "soft", "params": {"mechanical": {"ki": 5e6}}, "speed_hz": {"from": 40, "to": 42, "step": 0.5}, "hot_spots": {"from": 10, "to": 10}}"#;
-    sweep_into(dir.path(), sweep);
+    let mut params = judder_model::Params::paper();
+    params.mechanical.ki = 5e6;
+    let sweep = SweepFixture {
+        name: "soft".into(),
+        from_hz: 40.0,
+        to_hz: 42.0,
+        step_hz: 0.5,
+        hot_spots: 10..=10,
+        params,
+        ..SweepFixture::small()
+    };
+    sweep.write(dir.path());
     let path = write_report(dir.path(), &options(ImageFormat::Svg)).unwrap();
     assert_eq!(path, dir.path().join("report.html"));
     let html = std::fs::read_to_string(path).unwrap();
@@ -77,4 +87,16 @@ fn changed_parameters_are_highlighted() {
     for svg in svgs {
         roxmltree::Document::parse(&format!("<svg {svg}</svg>")).unwrap();
     }
+}
+
+#[test]
+fn the_report_escapes_what_it_quotes() {
+    let dir = tempfile::tempdir().unwrap();
+    SweepFixture { name: r#"a<b & "c""#.into(), ..SweepFixture::small() }.write(dir.path());
+    let results = Results::load(dir.path()).unwrap();
+    let html = render_report(&results, &options(ImageFormat::Svg), SystemTime::UNIX_EPOCH + NOW).unwrap();
+    assert!(html.contains("<title>Hot-judder report: sweep a&lt;b &amp; &quot;c&quot;</title>"), "title");
+    assert!(html.contains("<td>a&lt;b &amp; &quot;c&quot; (results of judder 0.1.0)</td>"), "provenance");
+    assert!(!html.contains("a<b"));
+    assert!(html.contains("judder test on 2025-12-13T11:11:04Z"), "the report's date");
 }

@@ -21,22 +21,29 @@ fn sweep_writes_results_and_bands_reads_them() {
     assert!(stdout.contains("certified: 303 of 303 cells"), "{stdout}");
     let csv = read(&out, "roots.csv");
     assert!(csv.starts_with("speed_hz,hot_spots,branch,sigma,im,growth_per_s,frequency_hz,certified\n"));
-    assert_eq!(csv.lines().count(), 1 + 2 * 303);
+    // One in-phase and one anti-phase root per cell, and the damped
+    // mechanical roots inside the σ region.
+    let thermal = csv.lines().filter(|l| l.contains(",anti-phase,") || l.contains(",in-phase,")).count();
+    assert_eq!(thermal, 2 * 303);
+    let summary_rows = csv.lines().count() - 1;
     let summary: serde_json::Value = serde_json::from_str(&read(&out, "summary.json")).unwrap();
     assert_eq!(summary["schema_version"], 1);
     assert_eq!(summary["counts"]["cells"], 303);
+    assert_eq!(summary["counts"]["roots"], summary_rows);
     assert_eq!(summary["run"]["threads"], 2);
     assert_eq!(summary["params"]["mechanical"]["m1"], 2.2);
 
     let bands = judder(&["bands", out.to_str().unwrap()]);
     assert!(bands.status.success());
     let text = String::from_utf8_lossy(&bands.stdout);
-    // Most dangerous first: the N = 10 anti-phase band peaks at 41.39 Hz.
-    let first_row = text.lines().nth(2).unwrap();
-    assert!(first_row.starts_with("10  anti-phase"), "{text}");
+    // Most dangerous first: the N = 10 band peaks at 41.39 Hz (its verdict,
+    // the rightmost root, and its anti-phase root, the same root there).
+    let first_rows: Vec<&str> = text.lines().skip(2).take(2).collect();
+    assert!(first_rows.iter().all(|r| r.starts_with("10  ")), "{text}");
+    assert!(first_rows.iter().any(|r| r.starts_with("10  anti-phase")), "{text}");
     let json = judder(&["bands", out.to_str().unwrap(), "--json"]);
     let v: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
-    assert_eq!(v["bands"].as_array().unwrap().len(), 6);
+    assert_eq!(v["bands"].as_array().unwrap().len(), 9);
     let peak = &v["bands"][0]["peak"];
     assert!((peak["speed_hz"].as_f64().unwrap() - 41.39).abs() < 0.01);
 }

@@ -1,8 +1,6 @@
-//! Complex modes of roots, and which branch a root belongs to.
+//! Complex modes of roots.
 
 use num_complex::Complex64;
-
-use judder_model::Branch;
 
 use crate::CharacteristicMatrix;
 
@@ -64,50 +62,4 @@ impl ComplexMode {
             d
         }
     }
-}
-
-/// Upper bound on the thermal loop factor min(|d_i|, |d_o|) of a thermal root.
-///
-/// d = 1 − βe^{−2πs}(1 + αv·K) vanishes at the roots of the uncoupled
-/// thermal delay equation, and the mechanical coupling moves the thermal roots
-/// only slightly off it (|d| ≤ 0.08 over the paper's whole Fig. 6 range,
-/// where the 400 Hz resonance pushes the anti-phase root hardest), while a
-/// mechanical root sits where the delay loop is far from unity gain
-/// (|d| ≥ 1.1 there). 1 separates the two by an order of magnitude each way.
-pub const THERMAL_LOOP_BOUND: f64 = 1.0;
-
-/// The branch of each root of one strip, in the order given.
-///
-/// Criterion: the (at most two) roots with the smallest thermal loop factor
-/// min(|d_i|, |d_o|), provided it is below [`THERMAL_LOOP_BOUND`], are the
-/// thermal pair; every other root is mechanical. Of a thermal pair, the root
-/// whose u_o is further from u_i in phase is anti-phase and the other
-/// in-phase; a lone thermal root is anti-phase when |∠(u_o/u_i)| > 90°.
-pub fn classify(matrix: &CharacteristicMatrix, roots: &[Complex64], modes: &[ComplexMode]) -> Vec<Branch> {
-    let score = |s: Complex64| {
-        let (di, d_o) = matrix.thermal_loop_factors(s);
-        di.norm().min(d_o.norm())
-    };
-    let mut thermal: Vec<(usize, f64)> = roots
-        .iter()
-        .enumerate()
-        .map(|(i, &s)| (i, score(s)))
-        .filter(|&(_, d)| d < THERMAL_LOOP_BOUND)
-        .collect();
-    thermal.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
-    thermal.truncate(2);
-    let mut branches = vec![Branch::Mechanical; roots.len()];
-    let opposition = |i: usize| modes[i].u_phase_deg().abs();
-    match thermal.as_slice() {
-        [(i, _)] => {
-            branches[*i] = if opposition(*i) > 90.0 { Branch::AntiPhase } else { Branch::InPhase };
-        }
-        [(i, _), (j, _)] => {
-            let (anti, inphase) = if opposition(*i) >= opposition(*j) { (*i, *j) } else { (*j, *i) };
-            branches[anti] = Branch::AntiPhase;
-            branches[inphase] = Branch::InPhase;
-        }
-        _ => {}
-    }
-    branches
 }

@@ -15,22 +15,26 @@
 mod branch;
 pub mod contour;
 mod error;
+mod labels;
 mod lu;
 mod matrix;
 pub mod newton;
 mod region;
 mod roots;
+mod sensitivity;
 #[cfg(test)]
 mod test_functions;
 
-pub use branch::{ComplexMode, Phasor, THERMAL_LOOP_BOUND, classify};
+pub use branch::{ComplexMode, Phasor};
 pub use contour::ContourFailure;
 pub use error::DetError;
 pub use judder_model::Branch;
+pub use labels::{MECHANICAL_CLEAR, THERMAL_CLEAR, WEAK_COUPLING, classify, continued_labels};
 pub use matrix::{CharacteristicMatrix, DIM, Evaluation};
 pub use newton::{LogDerivative, NewtonOptions, NewtonResult, Termination};
 pub use region::{Edge, Region};
 pub use roots::{Certificate, RootOptions, RootSet, SolveStats, find_roots, find_roots_sharing, sort_roots};
+pub use sensitivity::{ILL_CONDITIONED, Parameter, RootDerivatives};
 
 use num_complex::Complex64;
 

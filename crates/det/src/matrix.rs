@@ -162,6 +162,19 @@ impl CharacteristicMatrix {
         ln_scale
     }
 
+    /// Ã = A C⁻¹ and dÃ/ds (c held constant) at s, with C = diag(1, 1, 1, c,
+    /// c), c = max(1, β|e^{−2πs}|), and ln c.
+    pub(crate) fn scaled_matrices(&self, s: Complex64) -> (Dense, Dense, f64) {
+        let (mut a, mut da) = ([[Complex64::default(); DIM]; DIM], [[Complex64::default(); DIM]; DIM]);
+        let ln_scale = self.fill(s, &mut a, &mut da);
+        (a, da, ln_scale)
+    }
+
+    /// βe^{−2πs}/c and ln c (see [`Self::scaled_matrices`]).
+    pub(crate) fn scaled_delay_factor(&self, s: Complex64) -> (Complex64, f64) {
+        self.scaled_delay(s)
+    }
+
     /// A(s) itself, entries in N/m (rows 10–12) and dimensionless (rows 13, 14).
     ///
     /// Overflows (to ±∞) only for σ < about −110, where e^{−2πσ} exceeds

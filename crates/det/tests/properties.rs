@@ -4,7 +4,10 @@
 mod common;
 
 use common::winding_number;
-use judder_det::{CharacteristicMatrix, Region, RootOptions, find_roots};
+use judder_det::{
+    CharacteristicMatrix, ComplexMode, DEFAULT_SIGMA_RANGE, Region, RootOptions, continued_labels,
+    find_roots, solve_strip,
+};
 use judder_model::{MechanicalParams, ThermalRates};
 use num_complex::Complex64;
 use proptest::prelude::*;
@@ -25,7 +28,7 @@ fn params() -> impl Strategy<Value = (MechanicalParams, ThermalRates)> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(ProptestConfig::with_cases(256))]
 
     /// (det A)'/det A from the closed form equals the central difference of
     /// ln det A, and the LU trace tr(A⁻¹ dA/ds) of faer.
@@ -83,5 +86,27 @@ proptest! {
             prop_assert_eq!(set.count, Some(winding as usize), "{:?}", set.roots);
             prop_assert_eq!(set.roots.len(), winding as usize, "{:?}", set.roots);
         }
+    }
+
+    /// The labels read directly at weak coupling (the fast path) are those
+    /// of the continuation in the coupling that defines them, over
+    /// asymmetric pads, rates off 1 and a 10× range of the thermal coupling.
+    #[test]
+    fn fast_labels_equal_continued_labels(
+        (p, rates) in params(),
+        v_scale in 0.3f64..15.0,
+        speed in 10.0f64..100.0,
+        n in 1u32..25,
+    ) {
+        let mut p = p;
+        p.v *= v_scale;
+        let m = CharacteristicMatrix::new(&p, speed, rates).unwrap();
+        let strip = solve_strip(&m, n, DEFAULT_SIGMA_RANGE, &[], &RootOptions::default()).unwrap();
+        prop_assert!(strip.certified());
+        let roots: Vec<Complex64> = strip.roots.iter().map(|r| r.s).collect();
+        let modes: Vec<ComplexMode> = strip.roots.iter().map(|r| r.mode).collect();
+        let labels: Vec<_> = strip.roots.iter().map(|r| r.branch).collect();
+        // Followed until the coupling is 1e-4 (the fast path reads at 0.02).
+        prop_assert_eq!(continued_labels(&m, &roots, &modes, 1e-4), labels, "{:?}", strip.roots);
     }
 }

@@ -1,6 +1,6 @@
 use std::fs;
-use std::io::Write;
-use std::path::Path;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
 
 use crate::IoError;
 
@@ -28,17 +28,91 @@ pub fn atomic_write_unsynced(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
     write_renamed(path, |w| w.write_all(bytes), false)
 }
 
+/// A file being written atomically: into a temporary file beside its path
+/// (`.NAME.tmp-PID`), renamed over the path by [`AtomicFile::commit`] after
+/// an fsync. Dropped without a commit, the temporary file is removed and
+/// the path is left as it was.
+pub struct AtomicFile {
+    path: PathBuf,
+    tmp: PathBuf,
+    writer: Option<BufWriter<fs::File>>,
+}
+
+/// The temporary name of `path` for this process.
+fn temporary_path(path: &Path) -> Result<PathBuf, IoError> {
+    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let name = path.file_name().ok_or_else(|| IoError::Write {
+        path: path.to_owned(),
+        source: std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a file name"),
+    })?;
+    Ok(dir.join(format!(".{}{TEMPORARY_MARK}{}", name.to_string_lossy(), std::process::id())))
+}
+
+/// What the temporary files of [`AtomicFile`] carry in their names
+/// (`.NAME.tmp-PID`), so that a later run can remove a killed run's.
+pub const TEMPORARY_MARK: &str = ".tmp-";
+
+impl AtomicFile {
+    /// Starts writing `path`.
+    pub fn create(path: &Path) -> Result<Self, IoError> {
+        let tmp = temporary_path(path)?;
+        let file =
+            fs::File::create(&tmp).map_err(|source| IoError::Write { path: path.to_owned(), source })?;
+        Ok(Self { path: path.to_owned(), tmp, writer: Some(BufWriter::new(file)) })
+    }
+
+    /// The writer of the content.
+    pub fn writer(&mut self) -> &mut dyn Write {
+        self.writer.as_mut().expect("an uncommitted AtomicFile has its writer")
+    }
+
+    /// Flushes, syncs and renames the file into place.
+    pub fn commit(mut self) -> Result<(), IoError> {
+        let error = |source| IoError::Write { path: self.path.clone(), source };
+        let writer = self.writer.take().expect("an uncommitted AtomicFile has its writer");
+        let file = writer.into_inner().map_err(|e| error(e.into_error()))?;
+        file.sync_all().map_err(error)?;
+        fs::rename(&self.tmp, &self.path).map_err(error)
+    }
+}
+
+impl Drop for AtomicFile {
+    fn drop(&mut self) {
+        if self.writer.take().is_some() {
+            let _ = fs::remove_file(&self.tmp);
+        }
+    }
+}
+
+/// Removes the temporary files of [`AtomicFile`]s (and of the other atomic
+/// writes) that killed runs left in `dir`; returns how many. Call it only
+/// while holding the directory's lock.
+pub fn remove_temporary_files(dir: &Path) -> std::io::Result<usize> {
+    let mut removed = 0;
+    let entries = match fs::read_dir(dir) {
+        Ok(entries) => entries,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(0),
+        Err(e) => return Err(e),
+    };
+    for entry in entries {
+        let entry = entry?;
+        let name = entry.file_name();
+        let name = name.to_string_lossy();
+        if name.starts_with('.') && name.contains(TEMPORARY_MARK) && entry.file_type()?.is_file() {
+            fs::remove_file(entry.path())?;
+            removed += 1;
+        }
+    }
+    Ok(removed)
+}
+
 fn write_renamed(
     path: &Path,
     fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
     sync: bool,
 ) -> Result<(), IoError> {
     let error = |source| IoError::Write { path: path.to_owned(), source };
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .ok_or_else(|| error(std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a file name")))?;
-    let tmp = dir.join(format!(".{}.tmp-{}", name.to_string_lossy(), std::process::id()));
+    let tmp = temporary_path(path)?;
     let result = (|| {
         let file = fs::File::create(&tmp)?;
         let mut writer = std::io::BufWriter::new(file);
@@ -92,6 +166,32 @@ mod tests {
         atomic_write_unsynced(&path, b"second").unwrap();
         assert_eq!(fs::read_to_string(&path).unwrap(), "second");
         assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn an_atomic_file_appears_only_when_committed() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("roots.csv");
+        let mut file = AtomicFile::create(&path).unwrap();
+        file.writer().write_all(b"rows").unwrap();
+        assert!(!path.exists());
+        file.commit().unwrap();
+        assert_eq!(fs::read_to_string(&path).unwrap(), "rows");
+        let mut dropped = AtomicFile::create(&path).unwrap();
+        dropped.writer().write_all(b"half").unwrap();
+        drop(dropped);
+        assert_eq!(fs::read_to_string(&path).unwrap(), "rows");
+        assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn temporary_files_of_killed_runs_are_removed() {
+        let dir = tempfile::tempdir().unwrap();
+        fs::write(dir.path().join(".roots.csv.tmp-12345"), "partial").unwrap();
+        fs::write(dir.path().join("roots.csv"), "kept").unwrap();
+        assert_eq!(remove_temporary_files(dir.path()).unwrap(), 1);
+        assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1);
+        assert_eq!(remove_temporary_files(&dir.path().join("missing")).unwrap(), 0);
     }
 
     #[test]

@@ -22,6 +22,14 @@ pub enum IoError {
         /// Why.
         source: std::io::Error,
     },
+    /// Another process is writing into the directory.
+    #[error("{dir} is being written by {holder}; wait for it to finish, or write elsewhere")]
+    Locked {
+        /// The directory.
+        dir: PathBuf,
+        /// Who holds its lock, as recorded in its lock file.
+        holder: String,
+    },
     /// The file is larger than the reader accepts.
     #[error("{path} is larger than {limit} bytes; is it the right file?")]
     TooLarge {

@@ -4,11 +4,16 @@
 
 mod atomic;
 mod error;
+mod lock;
 mod params_file;
 mod read;
 
-pub use atomic::{atomic_write, atomic_write_unsynced, atomic_write_with};
+pub use atomic::{
+    AtomicFile, TEMPORARY_MARK, atomic_write, atomic_write_unsynced, atomic_write_with,
+    remove_temporary_files,
+};
 pub use error::IoError;
+pub use lock::{DirLock, LOCK_FILE};
 pub use params_file::{
     MAX_PARAMS_BYTES, ParamsDocument, document_from_json, load_document, load_params, params_from_json,
 };

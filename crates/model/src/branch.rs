@@ -11,11 +11,14 @@ pub enum Branch {
     AntiPhase,
     /// Any other root: a damped vibration mode of the caliper and disc.
     Mechanical,
+    /// A root whose family could not be established (its continuation to
+    /// weak coupling failed); written with its root, never dropped.
+    Unlabelled,
 }
 
 impl Branch {
     /// Every branch, in output order.
-    pub const ALL: [Branch; 3] = [Branch::AntiPhase, Branch::InPhase, Branch::Mechanical];
+    pub const ALL: [Branch; 4] = [Branch::AntiPhase, Branch::InPhase, Branch::Unlabelled, Branch::Mechanical];
 
     /// The name used in every output file.
     pub fn name(self) -> &'static str {
@@ -23,12 +26,13 @@ impl Branch {
             Branch::InPhase => "in-phase",
             Branch::AntiPhase => "anti-phase",
             Branch::Mechanical => "mechanical",
+            Branch::Unlabelled => "unlabelled",
         }
     }
 
-    /// Whether the root is one of the thermal pair.
+    /// Whether the root is one of the thermal pair (in- or anti-phase).
     pub fn is_thermal(self) -> bool {
-        self != Branch::Mechanical
+        matches!(self, Branch::InPhase | Branch::AntiPhase)
     }
 
     /// Parses [`Self::name`].

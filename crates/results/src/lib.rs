@@ -21,26 +21,40 @@
 
 mod error;
 pub mod format;
+mod integrity;
 mod json;
+mod manifest;
 mod simulation;
 mod sweep;
 mod table;
 mod thermal;
 
 pub use error::ResultsError;
+pub use integrity::{HashingWriter, sha256_hex};
 pub use json::{MAX_JSON_BYTES, check_schema, read_json, to_json_text, write_json};
+pub use manifest::{
+    FileEntry, MANIFEST_JSON, MANIFEST_SCHEMA_VERSION, Manifest, RunEntry, begin_run, finish_run, verify_run,
+};
 pub use simulation::{
     AgreementDoc, GrowthFitDoc, HOTSPOTS_CSV, HotSpotMapDoc, HotSpotRow, LinearDoc, PROFILE_CSV, ProfileRow,
     SIMULATION_JSON, SIMULATION_SCHEMA_VERSION, SPECTRUM_CSV, SimulationDoc, SpectrumDoc, SpectrumRow,
     WAVEFORM_CSV, WaveformRow,
 };
 pub use sweep::{
-    BANDS_JSON, Band, BandStats, BandsFile, Cell, Checkpoint, Counts, Interval, NaturalModeDoc, Peak,
-    RATES_CSV, ROOTS_CSV, RateRow, RatesSpec, RootRow, RunInfo, SUMMARY_JSON, Summary, SweepInfo, UnitResult,
-    WorkStats,
+    BANDS_JSON, Band, BandStats, BandsFile, Cell, CellRoot, Checkpoint, Counts, Interval, NaturalModeDoc,
+    Peak, RATES_CSV, RIGHTMOST, ROOTS_CSV, RateRow, RatesSpec, RootRow, RunInfo, SUMMARY_JSON, Summary,
+    SweepInfo, UnitResult, WorkStats,
 };
 pub use table::{Row, read_csv, rows_block, write_csv, write_rows};
 pub use thermal::{REVOLUTIONS_CSV, RevolutionRow, THERMAL_CSV, ThermalRow};
 
 /// Version of the bands.json and summary.json layouts.
 pub const SCHEMA_VERSION: u32 = 1;
+
+/// The manifest's name for a sweep's files (roots.csv, bands.json,
+/// summary.json, rates.csv).
+pub const SWEEP_RUN: &str = "sweep";
+/// The manifest's name for a thermal run's files.
+pub const THERMAL_RUN: &str = "thermal";
+/// The manifest's name for a simulation's files.
+pub const SIMULATION_RUN: &str = "simulation";

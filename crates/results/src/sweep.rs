@@ -125,6 +125,9 @@ impl RatesSpec {
     }
 }
 
+/// The series name of a strip's rightmost root in bands.json.
+pub const RIGHTMOST: &str = "rightmost";
+
 /// A speed interval where a branch is unstable (σ > 0).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Interval {
@@ -151,7 +154,9 @@ pub struct Peak {
 pub struct Band {
     /// Hot-spot number N.
     pub hot_spots: u32,
-    /// Branch name: "anti-phase" or "in-phase".
+    /// Series: "anti-phase" or "in-phase" (the rightmost root carrying that
+    /// label), or "rightmost" (the strip's rightmost root, whatever its
+    /// label: the stability verdict).
     pub branch: String,
     /// Unstable speed intervals, increasing.
     pub unstable: Vec<Interval>,
@@ -182,7 +187,9 @@ impl BandsFile {
         let file: BandsFile = read_json(&path)?;
         check_schema(&path, file.schema_version, SCHEMA_VERSION)?;
         for band in &file.bands {
-            if Branch::from_name(&band.branch).is_none_or(|b| !b.is_thermal()) {
+            let known =
+                band.branch == RIGHTMOST || Branch::from_name(&band.branch).is_some_and(Branch::is_thermal);
+            if !known {
                 return Err(ResultsError::malformed(path, format!("unknown branch {:?}", band.branch)));
             }
         }
@@ -204,8 +211,11 @@ pub struct WorkStats {
     pub count_mismatch_cells: u64,
     /// Uncertified: subdivision reached its depth limit.
     pub depth_exceeded_cells: u64,
-    /// Thermal roots expected (two per cell) but not in the σ region.
+    /// Thermal roots expected (one in-phase and one anti-phase per cell)
+    /// but not found in the σ region.
     pub missing_thermal_roots: u64,
+    /// Roots whose family could not be established (branch `unlabelled`).
+    pub unlabelled_roots: u64,
     /// Cells with a mechanical root of σ > 0.
     pub unstable_mechanical_cells: u64,
     /// Newton steps.
@@ -229,6 +239,7 @@ impl WorkStats {
         self.count_mismatch_cells += o.count_mismatch_cells;
         self.depth_exceeded_cells += o.depth_exceeded_cells;
         self.missing_thermal_roots += o.missing_thermal_roots;
+        self.unlabelled_roots += o.unlabelled_roots;
         self.unstable_mechanical_cells += o.unstable_mechanical_cells;
         self.newton_iterations += o.newton_iterations;
         self.newton_evaluations += o.newton_evaluations;
@@ -350,8 +361,21 @@ impl Summary {
     }
 }
 
-/// One grid cell of a checkpoint: the thermal roots of strip N at one speed.
+/// One root of a grid cell.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CellRoot {
+    /// Real part σ of the root, dimensionless.
+    pub sigma: f64,
+    /// Imaginary part of the root, dimensionless.
+    pub im: f64,
+    /// Its branch.
+    #[serde(with = "branch_name")]
+    pub branch: Branch,
+}
+
+/// One grid cell of a checkpoint: every root of strip N in the sweep's σ
+/// region at one speed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Cell {
     /// Index into the sweep's speeds.
     pub speed_index: u32,
@@ -359,22 +383,15 @@ pub struct Cell {
     pub hot_spots: u32,
     /// Whether the strip's root count is certified and all its roots found.
     pub certified: bool,
-    /// The anti-phase thermal root s = [σ, Im s], if in the region.
-    pub anti_phase: Option<[f64; 2]>,
-    /// The in-phase thermal root, if in the region.
-    pub in_phase: Option<[f64; 2]>,
-    /// σ of the rightmost mechanical root of the strip, if any.
-    pub mechanical_sigma: Option<f64>,
+    /// The roots found, sorted by σ, largest first (all of them when
+    /// certified).
+    pub roots: Vec<CellRoot>,
 }
 
 impl Cell {
-    /// The root s = [σ, Im s] of a thermal branch.
-    pub fn root(&self, branch: Branch) -> Option<[f64; 2]> {
-        match branch {
-            Branch::AntiPhase => self.anti_phase,
-            Branch::InPhase => self.in_phase,
-            Branch::Mechanical => None,
-        }
+    /// The rightmost root carrying `branch`, if any.
+    pub fn root(&self, branch: Branch) -> Option<&CellRoot> {
+        self.roots.iter().find(|r| r.branch == branch)
     }
 }
 
@@ -393,11 +410,40 @@ pub struct UnitResult {
     pub stats: WorkStats,
 }
 
-/// A unit's checkpoint file, written as soon as the unit is done.
+/// A unit's checkpoint file, written as soon as the unit is done, with
+/// checksums that are verified before it is used: a checkpoint whose
+/// content was changed is recomputed, never trusted.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Checkpoint {
-    /// The sweep's fingerprint: a checkpoint of another sweep is ignored.
+    /// The map's fingerprint: a checkpoint of another sweep is ignored.
     pub fingerprint: String,
+    /// SHA-256 of the compact JSON of `unit`.
+    pub checksum: String,
+    /// SHA-256 of the unit's block of roots.csv rows.
+    pub rows_sha256: String,
+    /// Number of rows in that block.
+    pub rows: u64,
     /// The unit's results.
     pub unit: UnitResult,
+}
+
+impl Checkpoint {
+    /// The checkpoint of `unit` of the map with `fingerprint`, whose rows
+    /// block is `rows` (`count` rows).
+    pub fn new(fingerprint: &str, unit: UnitResult, rows: &[u8], count: u64) -> Self {
+        let checksum = crate::sha256_hex(serde_json::to_string(&unit).expect("units serialise").as_bytes());
+        Self {
+            fingerprint: fingerprint.to_owned(),
+            checksum,
+            rows_sha256: crate::sha256_hex(rows),
+            rows: count,
+            unit,
+        }
+    }
+
+    /// Whether `unit` still has the checksum it was saved with.
+    pub fn intact(&self) -> bool {
+        serde_json::to_string(&self.unit)
+            .is_ok_and(|text| crate::sha256_hex(text.as_bytes()) == self.checksum)
+    }
 }

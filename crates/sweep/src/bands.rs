@@ -1,15 +1,25 @@
 //! Unstable speed bands, their edges (critical speeds) and growth peaks of
-//! each tracked thermal branch, refined between grid speeds.
+//! each hot-spot number, refined between grid speeds, computed from a stream
+//! of grid cells in speed order.
 //!
-//! Between grid speeds a branch is probed by a full certified strip solve at
-//! the intermediate speed (seeded by interpolating the neighbouring grid
-//! roots) and the root carrying the branch's label is taken: exactly what
-//! `judder roots` reports at that speed. In the thermal-rates mode α and β
-//! are interpolated linearly between grid speeds.
+//! Three series per hot-spot number: the anti-phase and in-phase thermal
+//! roots (the rightmost root carrying each label), and the strip's
+//! **rightmost** root whatever its label, which alone decides stability: a
+//! strip is unstable exactly where its rightmost root has σ > 0.
+//!
+//! The analysis runs in two passes that never hold the grid: a streaming
+//! pass ([`BandAnalysis::push`], one grid speed at a time) keeps a few
+//! points per series and records the refinement jobs (sign changes of σ,
+//! local maxima of the growth, doubtful continuity steps), then
+//! [`BandAnalysis::finish`] refines them in parallel and assembles the
+//! bands. Between grid speeds a series is probed by a full certified strip
+//! solve at the intermediate speed (seeded by interpolating the neighbouring
+//! grid roots): exactly what `judder roots` reports at that speed. In the
+//! thermal-rates mode α and β are interpolated linearly between grid speeds.
 
 use std::f64::consts::TAU;
 
-use judder_det::Branch;
+use judder_det::{Branch, StripSolution};
 use judder_model::ThermalRates;
 use judder_results::{Band, BandStats, Cell, Interval, Peak};
 use num_complex::Complex64;
@@ -19,199 +29,298 @@ use crate::SweepDefinition;
 use crate::compute::solve_cell;
 use crate::onedim::{brent_zero, golden_max};
 
-/// The root of a cell's thermal branch as a complex number.
-fn root(cell: &Cell, branch: Branch) -> Option<Complex64> {
-    cell.root(branch).map(|[re, im]| Complex64::new(re, im))
-}
-
 /// Band edges are refined until the bracket is below this, Hz; σ at an edge
 /// is then zero to ~1e-12.
 pub const EDGE_TOLERANCE_HZ: f64 = 1e-9;
 /// Peaks are refined to an interval of this width, Hz.
 pub const PEAK_TOLERANCE_HZ: f64 = 1e-6;
-/// The thermal branches, in output order.
-pub const THERMAL_BRANCHES: [Branch; 2] = [Branch::AntiPhase, Branch::InPhase];
 
-/// The grid, assembled: `cells[strip][speed]`, strips in the sweep's order.
-pub struct Grid<'a> {
-    /// The sweep.
-    pub def: &'a SweepDefinition,
-    /// α, β per grid speed.
-    pub rates: &'a [ThermalRates],
-    /// Cells per strip, ordered by speed index.
-    pub cells: Vec<Vec<Cell>>,
+/// One series of a hot-spot number in bands.json.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum SeriesKind {
+    /// The rightmost root carrying a thermal label.
+    Labelled(Branch),
+    /// The strip's rightmost root, whatever its label: the verdict.
+    Rightmost,
 }
 
-impl Grid<'_> {
-    fn rates_at(&self, speed: f64) -> ThermalRates {
-        let speeds = self.def.speeds();
-        if speeds.len() < 2 {
-            return self.rates[0];
+/// The series of every hot-spot number, in output order.
+pub const SERIES: [SeriesKind; 3] =
+    [SeriesKind::Labelled(Branch::AntiPhase), SeriesKind::Labelled(Branch::InPhase), SeriesKind::Rightmost];
+
+impl SeriesKind {
+    /// The name in bands.json: `anti-phase`, `in-phase`, `rightmost`.
+    pub fn name(self) -> &'static str {
+        match self {
+            SeriesKind::Labelled(b) => b.name(),
+            SeriesKind::Rightmost => judder_results::RIGHTMOST,
         }
-        let k = speeds.count_at_or_below(speed).clamp(1, speeds.len() - 1);
-        let (f0, f1) = (speeds.at(k - 1), speeds.at(k));
-        let t = ((speed - f0) / (f1 - f0)).clamp(0.0, 1.0);
-        let (r0, r1) = (self.rates[k - 1], self.rates[k]);
-        ThermalRates { alpha: r0.alpha + t * (r1.alpha - r0.alpha), beta: r0.beta + t * (r1.beta - r0.beta) }
     }
 
-    /// The root of `branch` in strip `n` at any speed in [f_k, f_{k+1}],
-    /// seeded from the grid roots at k and k + 1.
-    fn probe(
-        &self,
-        n: u32,
-        branch: Branch,
-        speed: f64,
-        (f0, s0): (f64, Complex64),
-        (f1, s1): (f64, Complex64),
-    ) -> Option<Complex64> {
-        let t = (speed - f0) / (f1 - f0);
-        let hint = s0 + (s1 - s0) * t;
-        let strip = solve_cell(self.def, speed, self.rates_at(speed), n, &[hint]);
-        if !strip.certified() {
+    /// The series' root in a grid cell: None when the cell is not certified
+    /// (its roots may be incomplete) or holds no such root.
+    fn pick(self, cell: &Cell) -> Option<Complex64> {
+        if !cell.certified {
             return None;
         }
-        strip.branch(branch).map(|r| r.s)
+        let root = match self {
+            SeriesKind::Labelled(branch) => cell.roots.iter().find(|r| r.branch == branch),
+            SeriesKind::Rightmost => cell.roots.first(),
+        };
+        root.map(|r| Complex64::new(r.sigma, r.im))
+    }
+
+    /// The series' root in a certified strip solution.
+    fn pick_solution(self, strip: &StripSolution) -> Option<Complex64> {
+        match self {
+            SeriesKind::Labelled(branch) => strip.branch(branch).map(|r| r.s),
+            SeriesKind::Rightmost => strip.rightmost().map(|r| r.s),
+        }
     }
 }
 
-/// Bands of every (hot-spot number, branch), ordered by N then branch.
-pub fn analyse(grid: &Grid) -> (Vec<Band>, BandStats) {
-    let jobs: Vec<(usize, Branch)> =
-        (0..grid.cells.len()).flat_map(|i| THERMAL_BRANCHES.map(|b| (i, b))).collect();
-    let results: Vec<(Band, BandStats)> = jobs.par_iter().map(|&(i, b)| analyse_branch(grid, i, b)).collect();
-    let mut stats = BandStats::default();
-    let bands = results
-        .into_iter()
-        .map(|(band, s)| {
-            stats.add(&s);
-            band
-        })
-        .collect();
-    (bands, stats)
+/// A grid point of a series: speed index, speed (Hz), root, thermal rates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Point {
+    k: usize,
+    f: f64,
+    s: Complex64,
+    rates: ThermalRates,
 }
 
-fn analyse_branch(grid: &Grid, strip: usize, branch: Branch) -> (Band, BandStats) {
-    let n = grid.def.hot_spots()[strip];
-    let speeds = grid.def.speeds();
-    let series: Vec<Option<Complex64>> = grid.cells[strip].iter().map(|c| root(c, branch)).collect();
-    let mut stats = BandStats::default();
-    let growth = |f: f64, s: Complex64| s.re * TAU * f;
+/// Growth rate σω of root s at speed f, 1/s.
+fn growth(f: f64, s: Complex64) -> f64 {
+    s.re * TAU * f
+}
 
-    // Continuity of the branch along speed.
+/// Work recorded by the streaming pass, done by [`BandAnalysis::finish`].
+#[derive(Debug, Clone, Copy)]
+enum Job {
+    /// σ changes sign between two consecutive present points.
+    Edge { series: usize, a: Point, b: Point },
+    /// The growth has a local maximum at the middle point.
+    Peak { series: usize, a: Point, b: Point, c: Point },
+    /// A labelled root's step from `a` to `b` is not plainly its
+    /// continuation; re-track on a finer grid.
+    Continuity { series: usize, a: Point, b: Point },
+}
+
+/// The streaming state of one series.
+#[derive(Debug, Clone)]
+struct Track {
+    kind: SeriesKind,
+    strip: usize,
+    /// First and last present points, and the last two.
+    first: Option<Point>,
+    last: Option<Point>,
+    before_last: Option<Point>,
+    /// The labelled root at the previous two grid speeds (present or not),
+    /// for the continuity check.
+    previous: [Option<Point>; 2],
+}
+
+/// Results of a refinement job.
+enum Refined {
+    Edge { series: usize, at: Option<f64>, rising: bool, after: usize, bracket: (f64, f64) },
+    Peak { series: usize, peak: Option<Peak>, at: usize },
+    Continuity { continuous: bool },
+}
+
+/// The band analysis of one map, fed one grid speed at a time.
+pub struct BandAnalysis<'a> {
+    def: &'a SweepDefinition,
+    tracks: Vec<Track>,
+    jobs: Vec<Job>,
+    speeds: usize,
+}
+
+impl<'a> BandAnalysis<'a> {
+    /// An analysis of every hot-spot number of `def` and every [`SERIES`].
+    pub fn new(def: &'a SweepDefinition) -> Self {
+        let tracks = (0..def.hot_spots().len())
+            .flat_map(|strip| {
+                SERIES.map(|kind| Track {
+                    kind,
+                    strip,
+                    first: None,
+                    last: None,
+                    before_last: None,
+                    previous: [None; 2],
+                })
+            })
+            .collect();
+        Self { def, tracks, jobs: Vec::new(), speeds: 0 }
+    }
+
+    /// Feeds grid speed `k` (in order, from 0): `cells[strip]` is the cell of
+    /// each hot-spot number there, `rates` the thermal rates at that speed.
+    pub fn push(&mut self, k: usize, cells: &[&Cell], rates: ThermalRates) {
+        debug_assert_eq!(k, self.speeds, "grid speeds are pushed in order");
+        self.speeds = k + 1;
+        let f = self.def.speeds().at(k);
+        for (index, track) in self.tracks.iter_mut().enumerate() {
+            let cell = cells[track.strip];
+            let point = track.kind.pick(cell).map(|s| Point { k, f, s, rates });
+            if let SeriesKind::Labelled(branch) = track.kind {
+                let other = match branch {
+                    Branch::AntiPhase => Branch::InPhase,
+                    _ => Branch::AntiPhase,
+                };
+                let other_root = SeriesKind::Labelled(other).pick(cell);
+                if let (Some(b), Some(a)) = (point, track.previous[1])
+                    && !plainly_continuous(track.previous[0], a, b, other_root)
+                {
+                    self.jobs.push(Job::Continuity { series: index, a, b });
+                }
+                track.previous = [track.previous[1], point];
+            }
+            let Some(point) = point else { continue };
+            if let Some(last) = track.last {
+                if (last.s.re > 0.0) != (point.s.re > 0.0) {
+                    self.jobs.push(Job::Edge { series: index, a: last, b: point });
+                }
+                if let Some(before) = track.before_last {
+                    let (ga, gb, gc) =
+                        (growth(before.f, before.s), growth(last.f, last.s), growth(f, point.s));
+                    if gb > ga && gb >= gc {
+                        self.jobs.push(Job::Peak { series: index, a: before, b: last, c: point });
+                    }
+                }
+            }
+            track.first.get_or_insert(point);
+            track.before_last = track.last;
+            track.last = Some(point);
+        }
+    }
+
+    /// Refines every recorded job in parallel (on the current rayon pool)
+    /// and returns the bands, ordered by hot-spot number then [`SERIES`],
+    /// with the counts of the analysis.
+    pub fn finish(self) -> (Vec<Band>, BandStats) {
+        let def = self.def;
+        let refined: Vec<Refined> =
+            self.jobs.par_iter().with_max_len(1).map(|job| refine(def, &self.tracks, job)).collect();
+        let mut stats = BandStats::default();
+        let mut edges: Vec<Vec<Edge>> = vec![Vec::new(); self.tracks.len()];
+        let mut peaks: Vec<Vec<(usize, Option<Peak>)>> = vec![Vec::new(); self.tracks.len()];
+        for r in refined {
+            match r {
+                Refined::Edge { series, at, rising, after, bracket } => {
+                    edges[series].push(Edge { after, at, rising, bracket });
+                }
+                Refined::Peak { series, peak, at } => peaks[series].push((at, peak)),
+                Refined::Continuity { continuous } => stats.branch_discontinuities += u64::from(!continuous),
+            }
+        }
+        let bands = self
+            .tracks
+            .iter()
+            .zip(edges)
+            .zip(peaks)
+            .map(|((track, edges), peaks)| assemble(def, self.speeds, track, &edges, &peaks, &mut stats))
+            .collect();
+        (bands, stats)
+    }
+}
+
+/// Whether the labelled root's step a → b continues the path through
+/// `before`, a: within a quarter of the thermal pair's separation of the
+/// linear prediction.
+fn plainly_continuous(before: Option<Point>, a: Point, b: Point, other: Option<Complex64>) -> bool {
+    let predicted = match before {
+        Some(p) => a.s + (a.s - p.s) * ((b.f - a.f) / (a.f - p.f)),
+        None => a.s,
+    };
+    let separation = other.map_or(f64::INFINITY, |o| (o - b.s).norm());
+    (b.s - predicted).norm() <= 0.25 * separation
+}
+
+/// α, β linearly between two grid points.
+fn rates_between(a: &Point, b: &Point, f: f64) -> ThermalRates {
+    let t = ((f - a.f) / (b.f - a.f)).clamp(0.0, 1.0);
+    ThermalRates {
+        alpha: a.rates.alpha + t * (b.rates.alpha - a.rates.alpha),
+        beta: a.rates.beta + t * (b.rates.beta - a.rates.beta),
+    }
+}
+
+/// The series' root at speed f in [a.f, b.f], by a certified strip solve
+/// seeded from the grid roots; None when the solve is not certified or the
+/// strip holds no such root. The rightmost series reads a strip without
+/// any root in its σ region as σ = σ_min (stable).
+fn probe(def: &SweepDefinition, n: u32, kind: SeriesKind, f: f64, a: &Point, b: &Point) -> Option<Complex64> {
+    let t = (f - a.f) / (b.f - a.f);
+    let hint = a.s + (b.s - a.s) * t;
+    let strip = solve_cell(def, f, rates_between(a, b, f), n, &[hint]);
+    if !strip.certified() {
+        return None;
+    }
+    kind.pick_solution(&strip).or(match kind {
+        SeriesKind::Rightmost => Some(Complex64::new(def.sigma_range().0, hint.im)),
+        SeriesKind::Labelled(_) => None,
+    })
+}
+
+fn refine(def: &SweepDefinition, tracks: &[Track], job: &Job) -> Refined {
+    match *job {
+        Job::Edge { series, a, b } => {
+            let track = &tracks[series];
+            let n = def.hot_spots()[track.strip];
+            let at = brent_zero(
+                |f| probe(def, n, track.kind, f, &a, &b).map(|s| s.re),
+                a.f,
+                b.f,
+                a.s.re,
+                b.s.re,
+                EDGE_TOLERANCE_HZ,
+            )
+            .ok();
+            Refined::Edge { series, at, rising: b.s.re > 0.0, after: a.k, bracket: (a.f, b.f) }
+        }
+        Job::Peak { series, a, b, c } => {
+            let track = &tracks[series];
+            let n = def.hot_spots()[track.strip];
+            let probe_at = |f: f64| {
+                let (left, right) = if f <= b.f { (&a, &b) } else { (&b, &c) };
+                probe(def, n, track.kind, f, left, right)
+            };
+            let gb = growth(b.f, b.s);
+            let peak = match golden_max(|f| probe_at(f).map(|s| growth(f, s)), a.f, c.f, PEAK_TOLERANCE_HZ) {
+                Ok((f, g)) if g >= gb => {
+                    probe_at(f).map(|s| Peak { speed_hz: f, growth_per_s: g, frequency_hz: s.im * f })
+                }
+                // Not unimodal on the bracket: keep the grid point.
+                Ok(_) => Some(Peak { speed_hz: b.f, growth_per_s: gb, frequency_hz: b.s.im * b.f }),
+                Err(_) => None,
+            };
+            Refined::Peak { series, peak, at: b.k }
+        }
+        Job::Continuity { series, a, b } => {
+            let track = &tracks[series];
+            let n = def.hot_spots()[track.strip];
+            let SeriesKind::Labelled(branch) = track.kind else {
+                return Refined::Continuity { continuous: true };
+            };
+            Refined::Continuity { continuous: retracks(def, n, branch, &a, &b) }
+        }
+    }
+}
+
+/// Whether a labelled root re-tracked on a grid 8× finer between a and b
+/// stays within a quarter of the thermal pair's separation of its linear
+/// prediction at every sub-step.
+fn retracks(def: &SweepDefinition, n: u32, branch: Branch, a: &Point, b: &Point) -> bool {
     let other = match branch {
         Branch::AntiPhase => Branch::InPhase,
         _ => Branch::AntiPhase,
     };
-    for k in 1..series.len() {
-        if !continuous_step(grid, strip, branch, other, k) {
-            stats.branch_discontinuities += 1;
-        }
-    }
-
-    // Present points (index, speed, root).
-    let points: Vec<(usize, f64, Complex64)> =
-        series.iter().enumerate().filter_map(|(k, s)| s.map(|s| (k, speeds.at(k), s))).collect();
-    let mut unstable = Vec::new();
-    if let Some(&(first, _, s)) = points.first() {
-        let mut open = (s.re > 0.0).then_some(if first == 0 { None } else { Some(speeds.at(first)) });
-        for w in points.windows(2) {
-            let ((_, f0, s0), (_, f1, s1)) = (w[0], w[1]);
-            if (s0.re > 0.0) == (s1.re > 0.0) {
-                continue;
-            }
-            let edge = brent_zero(
-                |f| grid.probe(n, branch, f, (f0, s0), (f1, s1)).map(|s| s.re),
-                f0,
-                f1,
-                s0.re,
-                s1.re,
-                EDGE_TOLERANCE_HZ,
-            );
-            let Ok(edge) = edge else {
-                stats.unrefined += 1;
-                continue;
-            };
-            stats.edges += 1;
-            if s1.re > 0.0 {
-                open = Some(Some(edge));
-            } else if let Some(from) = open.take() {
-                unstable.push(Interval { from_hz: from, to_hz: Some(edge) });
-            } else {
-                // Became stable without having been seen unstable (a failed
-                // edge before): the interval's start is unknown.
-                stats.unrefined += 1;
-            }
-        }
-        if let Some(from) = open {
-            let last = points.last().map_or(0, |p| p.0);
-            let to_hz = if last + 1 == speeds.len() { None } else { Some(speeds.at(last)) };
-            unstable.push(Interval { from_hz: from, to_hz });
-        }
-    }
-
-    // Interior local maxima of the growth, refined by golden section.
-    let mut peaks = Vec::new();
-    for w in points.windows(3) {
-        let ((_, fa, sa), (_, fb, sb), (_, fc, sc)) = (w[0], w[1], w[2]);
-        let (ga, gb, gc) = (growth(fa, sa), growth(fb, sb), growth(fc, sc));
-        if !(gb > ga && gb >= gc) {
-            continue;
-        }
-        let probe = |f: f64| {
-            let (left, right) = if f <= fb { ((fa, sa), (fb, sb)) } else { ((fb, sb), (fc, sc)) };
-            grid.probe(n, branch, f, left, right)
-        };
-        match golden_max(|f| probe(f).map(|s| growth(f, s)), fa, fc, PEAK_TOLERANCE_HZ) {
-            Ok((f, g)) if g >= gb => {
-                let s = probe(f).expect("the probe succeeded at this speed a moment ago");
-                peaks.push(Peak { speed_hz: f, growth_per_s: g, frequency_hz: s.im * f });
-            }
-            // Not unimodal on the bracket or a failed probe: keep the grid point.
-            Ok(_) => peaks.push(Peak { speed_hz: fb, growth_per_s: gb, frequency_hz: sb.im * fb }),
-            Err(_) => stats.unrefined += 1,
-        }
-    }
-    let endpoints = [points.first(), points.last()].into_iter().flatten().map(|&(_, f, s)| Peak {
-        speed_hz: f,
-        growth_per_s: growth(f, s),
-        frequency_hz: s.im * f,
-    });
-    let peak =
-        peaks.iter().copied().chain(endpoints).max_by(|a, b| a.growth_per_s.total_cmp(&b.growth_per_s));
-    (Band { hot_spots: n, branch: branch.name().to_owned(), unstable, peak, peaks }, stats)
-}
-
-/// Whether the branch's root at grid step k continues the one at k − 1:
-/// within a quarter of the thermal pair's separation of the linear
-/// prediction, checked on a grid 8× finer when the coarse step is in doubt.
-fn continuous_step(grid: &Grid, strip: usize, branch: Branch, other: Branch, k: usize) -> bool {
-    let cells = &grid.cells[strip];
-    let speeds = grid.def.speeds();
-    let (Some(s_prev), Some(s_now)) = (root(&cells[k - 1], branch), root(&cells[k], branch)) else {
-        return true;
-    };
-    let predicted = match cells.get(k.wrapping_sub(2)).and_then(|c| root(c, branch)) {
-        Some(s_prev2) if k >= 2 => {
-            s_prev
-                + (s_prev - s_prev2)
-                    * ((speeds.at(k) - speeds.at(k - 1)) / (speeds.at(k - 1) - speeds.at(k - 2)))
-        }
-        _ => s_prev,
-    };
-    let separation = root(&cells[k], other).map_or(f64::INFINITY, |o| (o - s_now).norm());
-    if (s_now - predicted).norm() <= 0.25 * separation {
-        return true;
-    }
-    // Re-track on a finer grid between the two speeds.
-    let n = grid.def.hot_spots()[strip];
     let sub_steps = 8;
-    let (f0, f1) = (speeds.at(k - 1), speeds.at(k));
-    let mut history = vec![(f0, s_prev)];
+    let mut history = vec![(a.f, a.s)];
     for j in 1..=sub_steps {
-        let f = f0 + (f1 - f0) * j as f64 / sub_steps as f64;
-        let strip_solution = solve_cell(grid.def, f, grid.rates_at(f), n, &[history[history.len() - 1].1]);
-        let (Some(s), Some(o)) = (strip_solution.branch(branch), strip_solution.branch(other)) else {
+        let f = a.f + (b.f - a.f) * j as f64 / sub_steps as f64;
+        let last = history[history.len() - 1].1;
+        let solution = solve_cell(def, f, rates_between(a, b, f), n, &[last]);
+        let (Some(s), Some(o)) = (solution.branch(branch), solution.branch(other)) else {
             return false;
         };
         let predicted = match history.as_slice() {
@@ -225,4 +334,84 @@ fn continuous_step(grid: &Grid, strip: usize, branch: Branch, other: Branch, k: 
         history.push((f, s.s));
     }
     true
+}
+
+/// A refined (or not) sign change of σ along a series.
+#[derive(Debug, Clone, Copy)]
+struct Edge {
+    /// Speed index of the grid point before it.
+    after: usize,
+    /// The critical speed, Hz; None when the refinement failed.
+    at: Option<f64>,
+    /// Whether σ turns positive.
+    rising: bool,
+    /// The grid speeds around it, Hz.
+    bracket: (f64, f64),
+}
+
+/// The band of one series from its refined edges and peaks. An edge whose
+/// refinement failed (a probe not certified, or the series' label moving to
+/// another root between grid speeds) is counted as unrefined and placed at
+/// the unstable end of its bracket, so that every unstable grid point stays
+/// inside an unstable interval.
+fn assemble(
+    def: &SweepDefinition,
+    speeds: usize,
+    track: &Track,
+    edges: &[Edge],
+    peaks: &[(usize, Option<Peak>)],
+    stats: &mut BandStats,
+) -> Band {
+    let grid = def.speeds();
+    let mut unstable = Vec::new();
+    if let Some(first) = track.first {
+        let mut open = (first.s.re > 0.0).then_some(if first.k == 0 { None } else { Some(first.f) });
+        let mut edges = edges.to_vec();
+        edges.sort_by_key(|e| e.after);
+        for e in edges {
+            let edge = match e.at {
+                Some(at) => {
+                    stats.edges += 1;
+                    at
+                }
+                None => {
+                    stats.unrefined += 1;
+                    if e.rising { e.bracket.1 } else { e.bracket.0 }
+                }
+            };
+            if e.rising {
+                open = Some(Some(edge));
+            } else if let Some(from) = open.take() {
+                unstable.push(Interval { from_hz: from, to_hz: Some(edge) });
+            }
+        }
+        if let Some(from) = open {
+            let last = track.last.map_or(0, |p| p.k);
+            let to_hz = if last + 1 == speeds { None } else { Some(grid.at(last)) };
+            unstable.push(Interval { from_hz: from, to_hz });
+        }
+    }
+    let mut peaks = peaks.to_vec();
+    peaks.sort_by_key(|p| p.0);
+    let mut interior = Vec::with_capacity(peaks.len());
+    for (_, peak) in peaks {
+        match peak {
+            Some(p) => interior.push(p),
+            None => stats.unrefined += 1,
+        }
+    }
+    let endpoints = [track.first, track.last].into_iter().flatten().map(|p| Peak {
+        speed_hz: p.f,
+        growth_per_s: growth(p.f, p.s),
+        frequency_hz: p.s.im * p.f,
+    });
+    let peak =
+        interior.iter().copied().chain(endpoints).max_by(|a, b| a.growth_per_s.total_cmp(&b.growth_per_s));
+    Band {
+        hot_spots: def.hot_spots()[track.strip],
+        branch: track.kind.name().to_owned(),
+        unstable,
+        peak,
+        peaks: interior,
+    }
 }

@@ -10,7 +10,7 @@ use judder_det::{
     solve_strip,
 };
 use judder_model::ThermalRates;
-use judder_results::{Cell, UnitResult, WorkStats};
+use judder_results::{Cell, CellRoot, UnitResult, WorkStats};
 use num_complex::Complex64;
 
 use crate::plan::{MapPlan, UnitId};
@@ -123,24 +123,23 @@ pub fn compute_unit(map: &MapPlan, unit: UnitId) -> Result<UnitResult, SweepErro
                     None => history.clear(),
                 }
             }
-            let mechanical_sigma = solution
-                .roots
-                .iter()
-                .filter(|r| r.branch == Branch::Mechanical)
-                .map(|r| r.s.re)
-                .reduce(f64::max);
             stats.cells += 1;
             count_certificate(&mut stats, &solution.certificate);
             stats.missing_thermal_roots += u64::from(a.is_none()) + u64::from(i.is_none());
-            stats.unstable_mechanical_cells += u64::from(mechanical_sigma.is_some_and(|s| s > 0.0));
+            stats.unlabelled_roots +=
+                solution.roots.iter().filter(|r| r.branch == Branch::Unlabelled).count() as u64;
+            stats.unstable_mechanical_cells +=
+                u64::from(solution.roots.iter().any(|r| r.branch == Branch::Mechanical && r.s.re > 0.0));
             add_solve(&mut stats, &solution.stats);
             per_strip[strip].push(Cell {
                 speed_index: k as u32,
                 hot_spots: n,
                 certified: solution.certified(),
-                anti_phase: a.map(|s| [s.re, s.im]),
-                in_phase: i.map(|s| [s.re, s.im]),
-                mechanical_sigma,
+                roots: solution
+                    .roots
+                    .iter()
+                    .map(|r| CellRoot { sigma: r.s.re, im: r.s.im, branch: r.branch })
+                    .collect(),
             });
         }
     }

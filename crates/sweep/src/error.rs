@@ -32,16 +32,6 @@ pub enum SweepError {
         /// The limit.
         limit: u64,
     },
-    /// The grid's results would not fit in memory.
-    #[error(
-        "the grid needs about {needed_gib:.1} GiB of memory for its results, more than the {available_gib:.1} GiB available"
-    )]
-    TooLarge {
-        /// Estimated need.
-        needed_gib: f64,
-        /// What the machine has.
-        available_gib: f64,
-    },
     /// A result file cannot be read or written.
     #[error(transparent)]
     Results(#[from] judder_results::ResultsError),

@@ -20,8 +20,9 @@ pub struct ExecuteReport {
 
 /// Computes the units `selection` of `plan` on the current rayon pool and
 /// saves each into `store` as soon as it is done; with `resume`, a unit with
-/// a valid checkpoint is taken from it instead (its rows rewritten from the
-/// checkpoint, never trusted from disk). Nothing is kept in memory.
+/// a valid checkpoint is taken from it instead (its rows block checked
+/// against the checkpoint's checksum, formatted again when it differs).
+/// Nothing is kept in memory.
 /// `progress` is called with the number of cells done so far, from any
 /// thread.
 pub fn execute(
@@ -35,21 +36,19 @@ pub fn execute(
     let resumed = AtomicUsize::new(0);
     selection.par_iter().with_max_len(1).try_for_each(|&unit| {
         let map = &plan.maps()[unit.map];
-        let result = match resume.then(|| store.load(plan, unit)).flatten() {
-            Some(result) => {
+        let cells = match resume.then(|| store.load(plan, unit)).flatten() {
+            Some(checkpoint) => {
                 resumed.fetch_add(1, Ordering::Relaxed);
-                let (rows, _) = unit_rows(plan, unit, &result);
-                judder_io::atomic_write_unsynced(&store.rows_path(result.index), &rows)?;
-                result
+                store.rows(plan, unit, &checkpoint)?;
+                checkpoint.unit.cells.len() as u64
             }
             None => {
                 let result = compute_unit(map, unit)?;
-                let (rows, _) = unit_rows(plan, unit, &result);
-                store.save(plan, unit, &result, &rows)?;
-                result
+                let (rows, count) = unit_rows(plan, unit, &result);
+                store.save(plan, unit, &result, &rows, count)?;
+                result.cells.len() as u64
             }
         };
-        let cells = result.cells.len() as u64;
         progress(done.fetch_add(cells, Ordering::Relaxed) + cells);
         Ok::<(), SweepError>(())
     })?;

@@ -49,10 +49,6 @@ use crate::merge::{MapReport, RunContext};
 /// Default refusal threshold for the number of cells (`--max-cells`).
 pub const DEFAULT_MAX_CELLS: u64 = 100_000_000;
 
-/// Bytes of memory one grid cell needs while its sweep runs (the cell in the
-/// assembled grid, its checkpoint copy and the CSV buffer), for the memory check.
-const BYTES_PER_CELL: f64 = 160.0;
-
 /// How to run a sweep.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunOptions {
@@ -68,41 +64,37 @@ pub struct RunOptions {
     pub threads: usize,
     /// Refuse grids with more cells than this unless `force`.
     pub max_cells: u64,
-    /// Run grids above `max_cells` anyway (the memory check still applies).
+    /// Run grids above `max_cells` anyway.
     pub force: bool,
 }
 
 /// What a finished sweep wrote.
 pub type RunReport = MapReport;
 
-/// Checks the grid against the cell limit and the machine's memory.
+/// Checks the grid against the cell limit (`max_cells`, unless `force`).
+/// Memory is no limit: a run holds one unit at a time, whatever the grid.
 pub fn check_size(def: &SweepDefinition, options: &RunOptions) -> Result<(), SweepError> {
     let cells = def.cells();
     if cells > options.max_cells && !options.force {
         return Err(SweepError::TooManyCells { cells, limit: options.max_cells });
     }
-    let needed = cells as f64 * BYTES_PER_CELL;
-    if let Some(available) = available_memory_bytes()
-        && needed > available
-    {
-        let gib = |b: f64| b / f64::from(1u32 << 30);
-        return Err(SweepError::TooLarge { needed_gib: gib(needed), available_gib: gib(available) });
-    }
     Ok(())
 }
 
-/// MemAvailable of /proc/meminfo, bytes (None where not readable).
-fn available_memory_bytes() -> Option<f64> {
-    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
-    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
-    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kib * 1024.0)
+/// Removes what killed runs left half-written in `dir` (temporary files).
+fn remove_temporary_files(dir: &std::path::Path) -> Result<(), SweepError> {
+    judder_io::remove_temporary_files(dir)
+        .map(|_| ())
+        .map_err(|source| SweepError::Io(judder_io::IoError::Write { path: dir.to_owned(), source }))
 }
 
 /// Runs a sweep (plan, execute every unit, merge) and writes roots.csv,
 /// bands.json and summary.json (plus rates.csv in the thermal-rates mode)
 /// into `options.out_dir`.
 ///
+/// The output directory is locked for the run (a second writer is refused,
+/// naming this one), temporary files of killed runs are removed, and the
+/// files are recorded in the directory's manifest once all are written.
 /// `progress` is called with the number of cells finished so far (from any
 /// thread); checkpoints of finished units are kept in `out_dir/.partial`
 /// until the final files are written.
@@ -114,9 +106,10 @@ pub fn run_sweep(
     let started = Instant::now();
     check_size(def, options)?;
     let out = &options.out_dir;
-    std::fs::create_dir_all(out)
-        .map_err(|source| SweepError::Io(judder_io::IoError::Write { path: out.clone(), source }))?;
+    let _lock = judder_io::DirLock::acquire(out, &format!("judder sweep {}", def.name()))?;
     let store = Store::in_dir(out);
+    remove_temporary_files(out)?;
+    remove_temporary_files(store.dir())?;
     store.prepare(options.resume, options.restart)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(options.threads)

@@ -4,14 +4,15 @@
 use std::path::Path;
 use std::time::Instant;
 
-use judder_io::ParamsDocument;
+use judder_io::{AtomicFile, ParamsDocument};
 use judder_model::{ThermalRates, natural_modes};
 use judder_results::{
-    BANDS_JSON, BandsFile, Counts, NaturalModeDoc, RATES_CSV, ROOTS_CSV, RateRow, RootRow, Row, RunInfo,
-    SUMMARY_JSON, Summary, SweepInfo, WorkStats, write_csv, write_json,
+    BANDS_JSON, BandsFile, Counts, FileEntry, HashingWriter, NaturalModeDoc, RATES_CSV, ROOTS_CSV, RateRow,
+    RootRow, Row, RunInfo, SUMMARY_JSON, SWEEP_RUN, Summary, SweepInfo, WorkStats, begin_run, finish_run,
+    rows_block, to_json_text,
 };
 
-use crate::bands::{self, Grid};
+use crate::bands::BandAnalysis;
 use crate::plan::{Plan, UnitId};
 use crate::store::Store;
 use crate::{RatesSpec, SweepError};
@@ -39,10 +40,11 @@ pub struct MapReport {
 }
 
 /// Checks that every unit of map `map` has a valid checkpoint in `store`,
-/// assembles the map's cells by unit index, analyses the bands and writes
-/// roots.csv (the units' row blocks in unit order), bands.json, rates.csv
-/// (thermal-rates mode) and summary.json into `out`. Nothing is written
-/// when a unit is missing.
+/// then streams the units in order: their row blocks into roots.csv, their
+/// cells into the band analysis, their rates into rates.csv (thermal-rates
+/// mode). Memory holds one unit at a time, whatever the grid. The bands are
+/// refined and bands.json and summary.json written last. Nothing is
+/// written when a unit is missing.
 pub fn merge_map(
     plan: &Plan,
     map: usize,
@@ -54,51 +56,56 @@ pub fn merge_map(
     let def = m.def();
     let units: Vec<UnitId> = (0..m.units()).map(|index| UnitId { map, index }).collect();
     let strips = def.hot_spots().len();
-    let mut cells = vec![Vec::with_capacity(def.speeds().len()); strips];
-    let mut rates: Vec<ThermalRates> = Vec::with_capacity(def.speeds().len());
+    let thermal = matches!(def.rates(), RatesSpec::Thermal { .. });
+    begin_run(out, SWEEP_RUN)?;
+    let mut roots_file = HashedFile::create(out, ROOTS_CSV)?;
+    let mut rates_file = if thermal { Some(HashedFile::create(out, RATES_CSV)?) } else { None };
+    roots_file.write(format!("{}\n", RootRow::header_line()).as_bytes())?;
+    if let Some(file) = rates_file.as_mut() {
+        file.write(format!("{}\n", RateRow::header_line()).as_bytes())?;
+    }
+    let mut analysis = BandAnalysis::new(def);
     let mut work = WorkStats::default();
+    let mut roots = 0;
     for &unit in &units {
-        let result = store.load(plan, unit).ok_or_else(|| SweepError::MissingUnit {
-            dir: store.dir().to_owned(),
-            unit: m.first_unit() + unit.index,
-        })?;
+        let global = m.first_unit() + unit.index;
+        let checkpoint = store
+            .load(plan, unit)
+            .ok_or_else(|| SweepError::MissingUnit { dir: store.dir().to_owned(), unit: global })?;
+        let rows = store.rows(plan, unit, &checkpoint)?;
+        roots_file.write(&rows)?;
+        roots += checkpoint.rows;
+        let result = &checkpoint.unit;
         work.add(&result.stats);
         let per_strip = result.cells.len() / strips;
-        for (strip, chunk) in result.cells.chunks(per_strip).enumerate() {
-            cells[strip].extend_from_slice(chunk);
+        let speeds = m.unit_speeds(unit.index);
+        let mut rate_rows = Vec::new();
+        for (j, k) in speeds.enumerate() {
+            let cells: Vec<&judder_results::Cell> =
+                (0..strips).map(|strip| &result.cells[strip * per_strip + j]).collect();
+            let rates = match def.rates() {
+                RatesSpec::Fixed { alpha, beta } => ThermalRates { alpha, beta },
+                RatesSpec::Thermal { .. } => {
+                    let [alpha, beta] = result.rates[j];
+                    rate_rows.push(RateRow { speed_hz: def.speeds().at(k), alpha, beta });
+                    ThermalRates { alpha, beta }
+                }
+            };
+            analysis.push(k, &cells, rates);
         }
-        match def.rates() {
-            RatesSpec::Fixed { alpha, beta } => {
-                rates.extend(std::iter::repeat_n(ThermalRates { alpha, beta }, per_strip));
-            }
-            RatesSpec::Thermal { .. } => {
-                rates.extend(result.rates.iter().map(|&[alpha, beta]| ThermalRates { alpha, beta }));
-            }
+        if let Some(file) = rates_file.as_mut() {
+            file.write(&rows_block(&rate_rows))?;
         }
     }
-    let grid = Grid { def, rates: &rates, cells };
-    // The band analysis (compute) overlaps writing roots.csv (I/O: the
-    // units' row blocks, formatted by the workers, copied in order).
     let bands_started = Instant::now();
-    let ((bands, band_stats, bands_s), rows) = rayon::join(
-        || {
-            let (bands, stats) = bands::analyse(&grid);
-            (bands, stats, bands_started.elapsed().as_secs_f64())
-        },
-        || write_roots(&out.join(ROOTS_CSV), store, plan, &units),
-    );
-    let roots = rows?;
-    let bands_file = BandsFile::new(bands);
-    write_json(&out.join(BANDS_JSON), &bands_file)?;
-    if matches!(def.rates(), RatesSpec::Thermal { .. }) {
-        let rows: Vec<RateRow> = def
-            .speeds()
-            .iter()
-            .zip(&rates)
-            .map(|(speed_hz, r)| RateRow { speed_hz, alpha: r.alpha, beta: r.beta })
-            .collect();
-        write_csv(&out.join(RATES_CSV), &rows)?;
+    let (bands, band_stats) = analysis.finish();
+    let bands_s = bands_started.elapsed().as_secs_f64();
+    let mut files = vec![roots_file.commit()?];
+    if let Some(file) = rates_file {
+        files.push(file.commit()?);
     }
+    let bands_file = BandsFile::new(bands);
+    files.push(write_document(out, BANDS_JSON, &bands_file)?);
     let speeds = def.speeds();
     let summary = Summary {
         schema_version: judder_results::SCHEMA_VERSION,
@@ -127,23 +134,45 @@ pub fn merge_map(
             resumed_units: run.resumed_units,
         },
     };
-    write_json(&out.join(SUMMARY_JSON), &summary)?;
+    files.push(write_document(out, SUMMARY_JSON, &summary)?);
+    finish_run(out, SWEEP_RUN, m.fingerprint(), files)?;
     Ok(MapReport { summary, bands: bands_file })
 }
 
-/// Writes roots.csv (atomically, durably): the header, then the row blocks
-/// of `units` in order; returns the number of rows.
-fn write_roots(path: &Path, store: &Store, plan: &Plan, units: &[UnitId]) -> Result<u64, SweepError> {
-    let mut rows = 0;
-    judder_io::atomic_write_with(path, |w| {
-        writeln!(w, "{}", RootRow::header_line())?;
-        for &unit in units {
-            let global = plan.maps()[unit.map].first_unit() + unit.index;
-            let bytes = std::fs::read(store.rows_path(global))?;
-            rows += bytes.iter().filter(|&&b| b == b'\n').count() as u64;
-            w.write_all(&bytes)?;
-        }
-        Ok(())
-    })?;
-    Ok(rows)
+/// A result file written atomically while its length and SHA-256 are
+/// taken, for the manifest.
+struct HashedFile {
+    name: &'static str,
+    path: std::path::PathBuf,
+    file: AtomicFile,
+    hasher: HashingWriter<std::io::Sink>,
+}
+
+impl HashedFile {
+    fn create(dir: &Path, name: &'static str) -> Result<Self, SweepError> {
+        let path = dir.join(name);
+        Ok(Self { name, file: AtomicFile::create(&path)?, path, hasher: HashingWriter::new(std::io::sink()) })
+    }
+
+    fn write(&mut self, bytes: &[u8]) -> Result<(), SweepError> {
+        use std::io::Write as _;
+        self.hasher.write_all(bytes).expect("a sink accepts everything");
+        self.file
+            .writer()
+            .write_all(bytes)
+            .map_err(|source| SweepError::Io(judder_io::IoError::Write { path: self.path.clone(), source }))
+    }
+
+    fn commit(self) -> Result<FileEntry, SweepError> {
+        let (sha256, bytes) = self.hasher.digest();
+        self.file.commit()?;
+        Ok(FileEntry { name: self.name.to_owned(), bytes, sha256 })
+    }
+}
+
+/// Writes a JSON document atomically and returns its manifest entry.
+fn write_document<T: serde::Serialize>(dir: &Path, name: &str, value: &T) -> Result<FileEntry, SweepError> {
+    let text = to_json_text(value);
+    judder_io::atomic_write(&dir.join(name), text.as_bytes())?;
+    Ok(FileEntry::of_bytes(name, text.as_bytes()))
 }

@@ -9,6 +9,7 @@
 
 use std::path::{Path, PathBuf};
 
+use judder_model::Branch;
 use judder_results::{Checkpoint, RootRow, UnitResult, rows_block};
 
 use crate::SweepError;
@@ -62,49 +63,81 @@ impl Store {
         std::fs::create_dir_all(&self.dir).map_err(|e| write_error(&self.dir, e))
     }
 
-    /// Saves a finished unit: its rows, then its checkpoint.
+    /// Saves a finished unit: its rows block (`count` rows), then its
+    /// checkpoint with the checksums of both.
     pub fn save(
         &self,
         plan: &Plan,
         unit: UnitId,
         result: &UnitResult,
         rows: &[u8],
+        count: u64,
     ) -> Result<(), SweepError> {
         let map = &plan.maps()[unit.map];
         let global = map.first_unit() + unit.index;
         std::fs::create_dir_all(&self.dir).map_err(|e| write_error(&self.dir, e))?;
         judder_io::atomic_write_unsynced(&self.rows_path(global), rows)?;
-        let checkpoint = Checkpoint { fingerprint: map.fingerprint().to_owned(), unit: result.clone() };
+        let checkpoint = Checkpoint::new(map.fingerprint(), result.clone(), rows, count);
         let text = serde_json::to_string(&checkpoint).expect("checkpoints serialise");
         judder_io::atomic_write_unsynced(&self.checkpoint_path(global), text.as_bytes())?;
         Ok(())
     }
 
-    /// The checkpoint of `unit` if it exists, belongs to this plan's map
-    /// (fingerprint) and has the unit's shape (index, cells, speeds, hot-spot
-    /// numbers, rates); None otherwise, so that the unit is recomputed.
-    pub fn load(&self, plan: &Plan, unit: UnitId) -> Option<UnitResult> {
+    /// The checkpoint of `unit` if it exists, is intact (its checksum), belongs
+    /// to this plan's map (fingerprint) and has the unit's shape (index,
+    /// cells, speeds, hot-spot numbers, roots in the σ region sorted by σ,
+    /// rates); None otherwise, so that the unit is recomputed. Never panics
+    /// on a damaged file.
+    pub fn load(&self, plan: &Plan, unit: UnitId) -> Option<Checkpoint> {
         let map = &plan.maps()[unit.map];
         let global = map.first_unit() + unit.index;
         let bytes =
             judder_io::read_capped(&self.checkpoint_path(global), judder_results::MAX_JSON_BYTES).ok()?;
         let checkpoint: Checkpoint = serde_json::from_slice(&bytes).ok()?;
-        let result = checkpoint.unit;
+        let result = &checkpoint.unit;
         let def = map.def();
         let speeds = map.unit_speeds(unit.index);
         let strips = def.hot_spots();
+        let (sigma_min, sigma_max) = def.sigma_range();
+        let cell_ok = |i: usize, cell: &judder_results::Cell| {
+            let (strip, k) = (i / speeds.len(), i % speeds.len());
+            let n = f64::from(strips[strip]);
+            cell.hot_spots == strips[strip]
+                && cell.speed_index as usize == speeds.start + k
+                && cell.roots.windows(2).all(|w| w[0].sigma >= w[1].sigma)
+                && cell
+                    .roots
+                    .iter()
+                    .all(|r| (sigma_min..=sigma_max).contains(&r.sigma) && (n - 0.5..n + 0.5).contains(&r.im))
+        };
         let shape_ok = checkpoint.fingerprint == map.fingerprint()
+            && checkpoint.intact()
             && result.index == global
             && result.cells.len() == speeds.len() * strips.len()
-            && result.cells.iter().enumerate().all(|(i, cell)| {
-                let (strip, k) = (i / speeds.len(), i % speeds.len());
-                cell.hot_spots == strips[strip] && cell.speed_index as usize == speeds.start + k
-            })
+            && result.cells.iter().enumerate().all(|(i, cell)| cell_ok(i, cell))
             && match def.rates() {
                 crate::RatesSpec::Fixed { .. } => result.rates.is_empty(),
-                crate::RatesSpec::Thermal { .. } => result.rates.len() == speeds.len(),
+                crate::RatesSpec::Thermal { .. } => {
+                    result.rates.len() == speeds.len()
+                        && result.rates.iter().flatten().all(|x| x.is_finite() && *x > 0.0)
+                }
             };
-        shape_ok.then_some(result)
+        shape_ok.then_some(checkpoint)
+    }
+
+    /// The rows block of a loaded unit: the file written with it when its
+    /// checksum matches, else the block formatted again from the unit's
+    /// (verified) cells, which is then written back.
+    pub fn rows(&self, plan: &Plan, unit: UnitId, checkpoint: &Checkpoint) -> Result<Vec<u8>, SweepError> {
+        let path = self.rows_path(checkpoint.unit.index);
+        if let Ok(bytes) = std::fs::read(&path)
+            && judder_results::sha256_hex(&bytes) == checkpoint.rows_sha256
+        {
+            return Ok(bytes);
+        }
+        let (bytes, _) = unit_rows(plan, unit, &checkpoint.unit);
+        judder_io::atomic_write_unsynced(&path, &bytes)?;
+        Ok(bytes)
     }
 
     /// Removes the store and everything in it.
@@ -114,28 +147,28 @@ impl Store {
 }
 
 /// The rows of roots.csv of one unit, in file order (speed, then hot spots,
-/// then branch; `anti-phase` before `in-phase`), and their number. A unit
-/// covers consecutive speeds, so its rows are one contiguous block of the
-/// file.
+/// then branch: anti-phase, in-phase, unlabelled, mechanical; roots of one
+/// branch by σ, largest first), and their number. A unit covers
+/// consecutive speeds, so its rows are one contiguous block of the file.
 pub fn unit_rows(plan: &Plan, unit: UnitId, result: &UnitResult) -> (Vec<u8>, u64) {
     let def = plan.maps()[unit.map].def();
     let strips = def.hot_spots().len();
     let per_strip = result.cells.len() / strips.max(1);
-    let mut rows = Vec::with_capacity(result.cells.len() * 2);
+    let mut rows = Vec::with_capacity(result.cells.len() * 3);
     for j in 0..per_strip {
         for strip in 0..strips {
             let cell = &result.cells[strip * per_strip + j];
             let speed = def.speeds().at(cell.speed_index as usize);
-            for branch in crate::bands::THERMAL_BRANCHES {
-                if let Some([sigma, im]) = cell.root(branch) {
+            for branch in Branch::ALL {
+                for root in cell.roots.iter().filter(|r| r.branch == branch) {
                     rows.push(RootRow {
                         speed_hz: speed,
                         hot_spots: cell.hot_spots,
                         branch,
-                        sigma,
-                        im,
-                        growth_per_s: sigma * std::f64::consts::TAU * speed,
-                        frequency_hz: im * speed,
+                        sigma: root.sigma,
+                        im: root.im,
+                        growth_per_s: root.sigma * std::f64::consts::TAU * speed,
+                        frequency_hz: root.im * speed,
                         certified: cell.certified,
                     });
                 }

@@ -2,7 +2,10 @@
 //! at 41.39 Hz with judder at 413.9 Hz, and for every n the anti-phase peak
 //! satisfies speed × n ≈ 414 Hz (judder frequency ≈ the 400 Hz mode).
 
+mod common;
+
 use judder_det::Branch;
+use judder_results::RIGHTMOST;
 use judder_sweep::{RunOptions, paper_sweep, run_sweep};
 
 #[test]
@@ -22,7 +25,15 @@ fn fig_6_peaks() {
     assert_eq!(c.work.cells, 270_030);
     assert_eq!(c.work.uncertified_cells, 0);
     assert_eq!(c.work.missing_thermal_roots, 0);
-    assert_eq!(c.roots, 2 * 270_030);
+    assert_eq!(c.work.unlabelled_roots, 0);
+    assert_eq!(c.work.unstable_mechanical_cells, 0);
+    // Two thermal roots per cell, and the damped mechanical roots that fall
+    // in the σ region near the resonances.
+    let rows = common::rows(dir.path());
+    assert_eq!(rows.iter().filter(|r| r.branch.is_thermal()).count(), 2 * 270_030);
+    assert!(rows.iter().all(|r| r.branch.is_thermal() || (r.branch == Branch::Mechanical && r.sigma < 0.0)));
+    assert_eq!(c.roots, rows.len() as u64);
+    common::assert_verdicts_consistent(dir.path());
     assert_eq!(c.bands.unrefined, 0);
     assert_eq!(c.bands.branch_discontinuities, 0);
     let anti = |n: u32| {
@@ -33,7 +44,15 @@ fn fig_6_peaks() {
             .find(|b| b.hot_spots == n && b.branch == Branch::AntiPhase.name())
             .unwrap_or_else(|| panic!("band N = {n}"))
     };
+    // The verdict: with α = β = 1 the in-phase root grows slowly almost
+    // everywhere, so every strip's rightmost root is unstable over the whole
+    // grid; at the resonance the anti-phase root is the rightmost one, so
+    // the verdict's peak is the anti-phase peak.
     let peak10 = anti(10).peak.unwrap();
+    let rightmost10 = report.bands.bands.iter().find(|b| b.hot_spots == 10 && b.branch == RIGHTMOST).unwrap();
+    let verdict_peak = rightmost10.peak.unwrap();
+    assert!((verdict_peak.growth_per_s - peak10.growth_per_s).abs() < 1e-9, "{verdict_peak:?} vs {peak10:?}");
+    assert!((verdict_peak.speed_hz - peak10.speed_hz).abs() < 1e-5, "{verdict_peak:?} vs {peak10:?}");
     assert!((peak10.speed_hz - 41.39).abs() <= 0.01, "{peak10:?}");
     assert!((peak10.frequency_hz - 413.9).abs() <= 0.5, "{peak10:?}");
     assert!(peak10.growth_per_s > 0.0);

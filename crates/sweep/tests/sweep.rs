@@ -2,29 +2,17 @@
 //! determinism across thread counts and resumption, band edges and peaks,
 //! asymmetric pads and α, β ≠ 1.
 
+mod common;
+
 use std::path::Path;
 
+use common::{assert_verdicts_consistent, options, rows, run_checked, sweep};
 use judder_det::{Branch, CharacteristicMatrix, RootOptions, solve_strip};
 use judder_model::ThermalRates;
-use judder_results::BandsFile;
+use judder_results::{BandsFile, RIGHTMOST};
 use judder_sweep::compute::compute_unit;
 use judder_sweep::store::unit_rows;
-use judder_sweep::{Plan, RunOptions, Store, SweepDefinition, UnitId, parse_sweep, run_sweep};
-
-fn sweep(text: &str) -> SweepDefinition {
-    parse_sweep(text, "test", Path::new(".")).unwrap()
-}
-
-fn options(dir: &Path, threads: usize) -> RunOptions {
-    RunOptions {
-        out_dir: dir.to_owned(),
-        resume: false,
-        restart: false,
-        threads,
-        max_cells: 1_000_000,
-        force: false,
-    }
-}
+use judder_sweep::{Plan, Store, SweepDefinition, UnitId, run_sweep};
 
 fn read(dir: &Path, name: &str) -> String {
     std::fs::read_to_string(dir.join(name)).unwrap()
@@ -54,30 +42,31 @@ fn rows_agree_with_single_point_solves_and_threads_do_not_change_bytes() {
     assert_eq!(report.summary.counts.work.uncertified_cells, 0);
     assert!(!one.path().join(".partial").exists());
 
-    // Every row against an independent cold solve at that point.
+    assert_verdicts_consistent(one.path());
     let csv = read(one.path(), "roots.csv");
-    let mut lines = csv.lines();
     assert_eq!(
-        lines.next().unwrap(),
+        csv.lines().next().unwrap(),
         "speed_hz,hot_spots,branch,sigma,im,growth_per_s,frequency_hz,certified"
     );
-    let mut rows = 0;
-    for line in lines {
-        let f: Vec<&str> = line.split(',').collect();
-        let speed: f64 = f[0].parse().unwrap();
-        let n: u32 = f[1].parse().unwrap();
-        let branch = Branch::from_name(f[2]).unwrap();
-        let (sigma, im): (f64, f64) = (f[3].parse().unwrap(), f[4].parse().unwrap());
-        assert_eq!(f[7], "true");
-        let m = CharacteristicMatrix::new(&def.params().mechanical, speed, ThermalRates::UNIT).unwrap();
-        let strip = solve_strip(&m, n, def.sigma_range(), &[], &RootOptions::default()).unwrap();
-        let root = strip.branch(branch).unwrap().s;
-        assert!((root.re - sigma).abs() < 1e-9 && (root.im - im).abs() < 1e-9, "{line} vs {root}");
-        let growth: f64 = f[5].parse().unwrap();
-        assert!((growth - sigma * std::f64::consts::TAU * speed).abs() < 1e-12);
-        rows += 1;
+    // Every row against an independent cold solve at that point: the same
+    // root with the same label is among the strip's roots.
+    let rows = rows(one.path());
+    for row in &rows {
+        assert!(row.certified);
+        let m =
+            CharacteristicMatrix::new(&def.params().mechanical, row.speed_hz, ThermalRates::UNIT).unwrap();
+        let strip = solve_strip(&m, row.hot_spots, def.sigma_range(), &[], &RootOptions::default()).unwrap();
+        let same = strip.roots.iter().any(|r| {
+            r.branch == row.branch && (r.s.re - row.sigma).abs() < 1e-9 && (r.s.im - row.im).abs() < 1e-9
+        });
+        assert!(same, "{row:?} vs {:?}", strip.roots);
+        assert!((row.growth_per_s - row.sigma * std::f64::consts::TAU * row.speed_hz).abs() < 1e-12);
     }
-    assert_eq!(rows, def.cells() * 2);
+    // One in-phase and one anti-phase root per cell, plus the mechanical
+    // roots of the σ region.
+    let thermal = rows.iter().filter(|r| r.branch.is_thermal()).count() as u64;
+    assert_eq!(thermal, def.cells() * 2);
+    assert_eq!(rows.len() as u64, report.summary.counts.roots);
 }
 
 #[test]
@@ -122,36 +111,43 @@ fn save_first_unit(def: &SweepDefinition, out: &Path) {
     assert!(plan.unit_count() >= 2);
     let unit = UnitId { map: 0, index: 0 };
     let result = compute_unit(&plan.maps()[0], unit).unwrap();
-    let (rows, _) = unit_rows(&plan, unit, &result);
-    Store::in_dir(out).save(&plan, unit, &result, &rows).unwrap();
+    let (rows, count) = unit_rows(&plan, unit, &result);
+    Store::in_dir(out).save(&plan, unit, &result, &rows, count).unwrap();
 }
 
-/// σ of a branch at a speed, by a cold solve.
-fn sigma_at(def: &SweepDefinition, rates: ThermalRates, n: u32, branch: Branch, speed: f64) -> f64 {
+/// σ of a series ("anti-phase", "in-phase" or "rightmost") at a speed, by
+/// a cold solve.
+fn sigma_at(def: &SweepDefinition, rates: ThermalRates, n: u32, series: &str, speed: f64) -> f64 {
     let m = CharacteristicMatrix::new(&def.params().mechanical, speed, rates).unwrap();
-    solve_strip(&m, n, def.sigma_range(), &[], &RootOptions::default()).unwrap().branch(branch).unwrap().s.re
+    let strip = solve_strip(&m, n, def.sigma_range(), &[], &RootOptions::default()).unwrap();
+    let root = if series == RIGHTMOST {
+        strip.rightmost()
+    } else {
+        strip.branch(Branch::from_name(series).unwrap())
+    };
+    root.unwrap_or_else(|| panic!("{series} at {speed} Hz, N = {n}")).s.re
 }
 
 fn check_edges_and_peaks(def: &SweepDefinition, dir: &Path, rates: ThermalRates) -> usize {
     let bands = BandsFile::read(dir).unwrap();
     let mut edges = 0;
     for band in &bands.bands {
-        let branch = Branch::from_name(&band.branch).unwrap();
         for interval in &band.unstable {
             for (edge, rising) in [(interval.from_hz, true), (interval.to_hz, false)] {
                 let Some(f) = edge else { continue };
-                let at = sigma_at(def, rates, band.hot_spots, branch, f);
+                let at = sigma_at(def, rates, band.hot_spots, &band.branch, f);
                 assert!(at.abs() < 1e-9, "N = {} {}: σ({f}) = {at}", band.hot_spots, band.branch);
                 let (below, above) = (
-                    sigma_at(def, rates, band.hot_spots, branch, f - 1e-5),
-                    sigma_at(def, rates, band.hot_spots, branch, f + 1e-5),
+                    sigma_at(def, rates, band.hot_spots, &band.branch, f - 1e-5),
+                    sigma_at(def, rates, band.hot_spots, &band.branch, f + 1e-5),
                 );
                 assert!(if rising { below < 0.0 && above > 0.0 } else { below > 0.0 && above < 0.0 });
                 edges += 1;
             }
         }
         for peak in &band.peaks {
-            let g = |f: f64| sigma_at(def, rates, band.hot_spots, branch, f) * std::f64::consts::TAU * f;
+            let g =
+                |f: f64| sigma_at(def, rates, band.hot_spots, &band.branch, f) * std::f64::consts::TAU * f;
             assert!((g(peak.speed_hz) - peak.growth_per_s).abs() < 1e-9);
             assert!(
                 g(peak.speed_hz - 1e-3) < peak.growth_per_s && g(peak.speed_hz + 1e-3) < peak.growth_per_s
@@ -165,7 +161,7 @@ fn check_edges_and_peaks(def: &SweepDefinition, dir: &Path, rates: ThermalRates)
 fn band_edges_are_zeros_of_sigma_and_peaks_are_maxima() {
     let def = sweep(RESONANCE);
     let dir = tempfile::tempdir().unwrap();
-    run_sweep(&def, &options(dir.path(), 2), &|_| {}).unwrap();
+    run_checked(&def, dir.path(), 2);
     let edges = check_edges_and_peaks(&def, dir.path(), ThermalRates::UNIT);
     assert!(edges > 0, "the resonance grid crosses stability boundaries");
 }
@@ -178,6 +174,7 @@ fn asymmetric_pads_and_rates_off_one() {
     let def = sweep(text);
     let dir = tempfile::tempdir().unwrap();
     let report = run_sweep(&def, &options(dir.path(), 2), &|_| {}).unwrap();
+    assert_verdicts_consistent(dir.path());
     let c = report.summary.counts;
     assert_eq!(c.work.uncertified_cells, 0);
     assert_eq!(c.work.missing_thermal_roots, 0);
@@ -186,19 +183,10 @@ fn asymmetric_pads_and_rates_off_one() {
     let rates = ThermalRates { alpha: 1.00002, beta: 0.99995 };
     check_edges_and_peaks(&def, dir.path(), rates);
     // The rows honour the rates: compare one row with a direct solve.
-    let csv = read(dir.path(), "roots.csv");
-    let row: Vec<&str> = csv.lines().nth(1).unwrap().split(',').collect();
-    let s = sigma_at(
-        &def,
-        rates,
-        row[1].parse().unwrap(),
-        Branch::from_name(row[2]).unwrap(),
-        row[0].parse().unwrap(),
-    );
-    assert!((s - row[3].parse::<f64>().unwrap()).abs() < 1e-9);
-    assert!(
-        (s - sigma_at(&def, ThermalRates::UNIT, 9, Branch::from_name(row[2]).unwrap(), 36.0)).abs() > 1e-7
-    );
+    let row = rows(dir.path())[0];
+    let s = sigma_at(&def, rates, row.hot_spots, row.branch.name(), row.speed_hz);
+    assert!((s - row.sigma).abs() < 1e-9);
+    assert!((s - sigma_at(&def, ThermalRates::UNIT, 9, row.branch.name(), 36.0)).abs() > 1e-7);
 }
 
 #[test]
@@ -210,13 +198,6 @@ fn too_many_cells_is_refused_unless_forced() {
     let err = run_sweep(&def, &opts, &|_| {}).unwrap_err();
     assert!(matches!(err, judder_sweep::SweepError::TooManyCells { limit: 10, .. }), "{err}");
     assert!(!dir.path().join("roots.csv").exists());
-    let huge = sweep(
-        r#"{"speed_hz": {"from": 1, "to": 1000000, "step": 0.001}, "hot_spots": {"from": 1, "to": 1000}}"#,
-    );
-    let mut opts = options(dir.path(), 1);
-    opts.max_cells = u64::MAX;
-    let err = judder_sweep::check_size(&huge, &opts).unwrap_err();
-    assert!(err.to_string().contains("GiB"), "{err}");
 }
 
 #[test]
@@ -226,7 +207,7 @@ fn thermal_rates_mode_uses_the_section_2_model() {
             "rates": {"mode": "thermal", "braking_time_s": 2}}"#,
     );
     let dir = tempfile::tempdir().unwrap();
-    run_sweep(&def, &options(dir.path(), 2), &|_| {}).unwrap();
+    run_checked(&def, dir.path(), 2);
     let csv = read(dir.path(), "rates.csv");
     let mut lines = csv.lines();
     assert_eq!(lines.next(), Some("speed_hz,alpha,beta"));
@@ -239,11 +220,12 @@ fn thermal_rates_mode_uses_the_section_2_model() {
         assert!(row[1] > 1.0 && row[1] - 1.0 < 1e-4 && row[2] < 1.0 && 1.0 - row[2] < 1e-4, "{row:?}");
     }
     // The roots are those of A(s) with these rates.
-    let roots = read(dir.path(), "roots.csv");
-    let row: Vec<&str> =
-        roots.lines().find(|l| l.starts_with("41.39,10,anti-phase")).unwrap().split(',').collect();
+    let row = common::rows(dir.path())
+        .into_iter()
+        .find(|r| r.speed_hz == 41.39 && r.hot_spots == 10 && r.branch == Branch::AntiPhase)
+        .unwrap();
     let rates = ThermalRates { alpha: rows[1][1], beta: rows[1][2] };
-    let want = sigma_at(&def, rates, 10, Branch::AntiPhase, 41.39);
-    assert!((want - row[3].parse::<f64>().unwrap()).abs() < 1e-9);
-    assert!((want - sigma_at(&def, ThermalRates::UNIT, 10, Branch::AntiPhase, 41.39)).abs() > 1e-9);
+    let want = sigma_at(&def, rates, 10, "anti-phase", 41.39);
+    assert!((want - row.sigma).abs() < 1e-9);
+    assert!((want - sigma_at(&def, ThermalRates::UNIT, 10, "anti-phase", 41.39)).abs() > 1e-9);
 }

@@ -385,7 +385,7 @@ mod tests {
             (ThermalParams { thickness: 0.0, ..p }, "H"),
             (ThermalParams { thickness: -0.028, ..p }, "H"),
             (ThermalParams { n_elements: 3, ..p }, "n_elements"),
-            (ThermalParams { specific_heat: f64::NAN, ..p }, "`c`"),
+            (ThermalParams { specific_heat: f64::NAN, ..p }, "`thermal.c`"),
         ] {
             let err = base.plan(&params).unwrap_err();
             assert!(matches!(err, ThermalError::Param(_)), "{err:?}");

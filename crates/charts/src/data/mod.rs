@@ -1,15 +1,15 @@
-//! Reading the result files of a directory.
+//! Reading the result files of a directory, through `judder-results`.
 
-mod csv;
 mod sim;
 mod sweep;
 mod thermal;
 
 use std::path::{Path, PathBuf};
 
-pub use sim::{HotSpotRow, ProfileRow, SimData, SimLinear, SimSummary, SimWindow, SpectrumRow, WaveformRow};
-pub use sweep::{RatesRow, RootPoint, Series, SweepData};
-pub use thermal::{RevolutionRow, ThermalData, ThermalRow};
+use judder_results::{ROOTS_CSV, ResultsError, SIMULATION_JSON, THERMAL_CSV, WAVEFORM_CSV};
+pub use sim::SimData;
+pub use sweep::{Series, SweepData};
+pub use thermal::ThermalData;
 
 use crate::ChartError;
 
@@ -34,28 +34,88 @@ impl Results {
     /// set of files (the error names the file).
     pub fn load(dir: &Path) -> Result<Self, ChartError> {
         if let Err(source) = std::fs::read_dir(dir) {
-            return Err(ChartError::Read { path: dir.to_owned(), source });
+            return Err(ResultsError::Read { path: dir.to_owned(), source }.into());
         }
         let present = |name: &str| dir.join(name).exists();
         // A companion file without the file that marks its run.
         for (marker, companions) in
-            [(sweep::ROOTS, &["bands.json", "summary.json"][..]), (sim::WAVEFORM, &["simulation.json"][..])]
+            [(ROOTS_CSV, &["bands.json", "summary.json"][..]), (WAVEFORM_CSV, &[SIMULATION_JSON][..])]
         {
             if let Some(companion) = companions.iter().find(|c| present(c))
                 && !present(marker)
             {
-                return Err(ChartError::Missing {
-                    path: dir.join(marker),
-                    reason: format!("{} needs it", dir.join(companion).display()),
-                });
+                return Err(missing(dir, marker, companion));
             }
         }
-        let sweep = if present(sweep::ROOTS) { Some(SweepData::load(dir)?) } else { None };
-        let thermal = if present(thermal::THERMAL) { Some(ThermalData::load(dir)?) } else { None };
-        let sim = if present(sim::WAVEFORM) { Some(SimData::load(dir)?) } else { None };
+        let sweep = if present(ROOTS_CSV) { Some(SweepData::load(dir)?) } else { None };
+        let thermal = if present(THERMAL_CSV) { Some(ThermalData::load(dir)?) } else { None };
+        let sim = if present(WAVEFORM_CSV) { Some(SimData::load(dir)?) } else { None };
         if sweep.is_none() && thermal.is_none() && sim.is_none() {
             return Err(ChartError::NoResults { dir: dir.to_owned() });
         }
         Ok(Self { dir: dir.to_owned(), sweep, thermal, sim })
     }
+}
+
+/// `dir/name` is missing, and `dir/needed_by` needs it.
+fn missing(dir: &Path, name: &str, needed_by: &str) -> ChartError {
+    ResultsError::Missing {
+        path: dir.join(name),
+        reason: format!("{} needs it", dir.join(needed_by).display()),
+    }
+    .into()
+}
+
+/// Requires each of `names` to be in `dir`, as companions of `marker`.
+fn require(dir: &Path, marker: &str, names: &[&str]) -> Result<(), ChartError> {
+    match names.iter().find(|name| !dir.join(name).exists()) {
+        Some(name) => Err(missing(dir, name, marker)),
+        None => Ok(()),
+    }
+}
+
+/// Requires `values` (column `name` of `path`, one per data line) to
+/// increase strictly, and at least `min_rows` of them.
+fn check_increasing(
+    path: &Path,
+    name: &str,
+    values: impl IntoIterator<Item = f64>,
+    min_rows: usize,
+) -> Result<(), ChartError> {
+    let mut previous: Option<f64> = None;
+    let mut rows = 0;
+    for (k, v) in values.into_iter().enumerate() {
+        if let Some(p) = previous
+            && v <= p
+        {
+            let message = format!("line {}: {name} {v} does not increase from {p}", k + 2);
+            return Err(ResultsError::Malformed { path: path.to_owned(), message }.into());
+        }
+        previous = Some(v);
+        rows += 1;
+    }
+    if rows < min_rows {
+        let message = format!("{rows} data rows, at least {min_rows} needed");
+        return Err(ResultsError::Malformed { path: path.to_owned(), message }.into());
+    }
+    Ok(())
+}
+
+/// Every row of `dir/name`, after checking that `key` (its column `column`)
+/// increases strictly over at least `min_rows` rows.
+fn read_sorted<R: judder_results::Row>(
+    dir: &Path,
+    name: &str,
+    column: &str,
+    key: fn(&R) -> f64,
+    min_rows: usize,
+) -> Result<Vec<R>, ChartError> {
+    let path = dir.join(name);
+    let mut rows = Vec::new();
+    judder_results::read_csv(&path, |row| {
+        rows.push(row);
+        Ok(())
+    })?;
+    check_increasing(&path, column, rows.iter().map(key), min_rows)?;
+    Ok(rows)
 }

@@ -1,19 +1,19 @@
-//! Pieces shared by the charts: ranges, unit prefixes, line charts, colour
-//! bars.
+//! Pieces shared by the charts: the panel builder, ranges, unit prefixes,
+//! lines, legends, colour bars and the α, β chart.
 
 use std::ops::Range;
 
 use plotters::coord::Shift;
+use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::coord::types::RangedCoordf64;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
 use crate::figure::{DrawError, DrawResult};
-use crate::style::{GRID, INK, Theme};
+use crate::style::{GRID, INK, PAIR, Theme};
 
-/// Width of the key column to the right of the sweep charts, px at the
-/// report size.
-pub(crate) const SIDE_PX: f64 = 150.0;
+/// A drawing area in pixels.
+pub(crate) type Area<DB> = DrawingArea<DB, Shift>;
 
 /// A 2-D chart on linear axes.
 pub(crate) type LinearChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
@@ -59,57 +59,195 @@ pub(crate) struct Line {
     pub dashed: bool,
 }
 
-/// Axes of a line chart.
-pub(crate) struct Axes<'s> {
-    pub x_desc: &'s str,
-    pub y_desc: &'s str,
-    pub x: Range<f64>,
-    pub y: Range<f64>,
+impl Line {
+    /// Two lines to compare (the inner and outer face): the first solid in
+    /// `PAIR[0]`, the second dashed in `PAIR[1]`.
+    pub fn pair(labels: [&str; 2], first: Vec<(f64, f64)>, second: Vec<(f64, f64)>) -> [Line; 2] {
+        [
+            Line { label: labels[0].into(), points: first, colour: PAIR[0], dashed: false },
+            Line { label: labels[1].into(), points: second, colour: PAIR[1], dashed: true },
+        ]
+    }
 }
 
-/// Draws a line chart: caption, axes with their descriptions, the lines
-/// (thinned to the pixel columns) with a legend entry each. Returns the
-/// chart for annotations; draw the legend with [`legend`] at the end.
-pub(crate) fn line_chart<'a, DB: DrawingBackend + 'a>(
-    area: &'a DrawingArea<DB, Shift>,
+/// The set-up of one chart panel: caption, axis descriptions, label areas,
+/// grid and tick labels. A figure states only what differs from the
+/// defaults: no caption, a 12 px margin, 56 px for the x and 84 px for the
+/// y tick labels, grid lines, every tick labelled by [`tick`] (px at the
+/// report size, scaled by the theme).
+pub(crate) struct Panel<'s> {
     theme: Theme,
-    caption: Option<(&str, TextStyle)>,
-    axes: &Axes,
-    lines: &[Line],
-) -> Result<LinearChart<'a, DB>, DrawError> {
-    let mut builder = ChartBuilder::on(area);
-    builder.margin(theme.ipx(12.0)).x_label_area_size(theme.ipx(56.0)).y_label_area_size(theme.ipx(84.0));
-    if let Some((text, style)) = caption {
-        builder.caption(text, style);
-    }
-    let mut chart = builder.build_cartesian_2d(axes.x.clone(), axes.y.clone())?;
-    mesh(&mut chart, theme, axes.x_desc, axes.y_desc)?;
-    for line in lines {
-        draw_line(&mut chart, line, theme)?;
-    }
-    Ok(chart)
+    caption: Option<(&'s str, TextStyle<'static>)>,
+    x_desc: &'s str,
+    y_desc: &'s str,
+    y_label_px: f64,
+    right_margin_px: Option<f64>,
+    grid: bool,
+    y_ticks: Option<usize>,
+    y_format: fn(&f64) -> String,
 }
 
-/// The grid, axes, tick labels and axis descriptions of a linear chart.
-pub(crate) fn mesh<'a, DB: DrawingBackend + 'a>(
-    chart: &mut LinearChart<'a, DB>,
-    theme: Theme,
+impl<'s> Panel<'s> {
+    /// A panel whose axes are described (quantity and unit) by `x_desc` and
+    /// `y_desc`.
+    pub fn new(theme: Theme, x_desc: &'s str, y_desc: &'s str) -> Self {
+        Self {
+            theme,
+            caption: None,
+            x_desc,
+            y_desc,
+            y_label_px: 84.0,
+            right_margin_px: None,
+            grid: true,
+            y_ticks: None,
+            y_format: tick,
+        }
+    }
+
+    /// The chart's title above the panel.
+    pub fn title(self, text: &'s str) -> Self {
+        let style = self.theme.title();
+        self.caption(text, style)
+    }
+
+    /// A caption above the panel, in `style`.
+    pub fn caption(mut self, text: &'s str, style: TextStyle<'static>) -> Self {
+        self.caption = Some((text, style));
+        self
+    }
+
+    /// Width of the y tick-label area, px at the report size.
+    pub fn y_labels_px(mut self, px: f64) -> Self {
+        self.y_label_px = px;
+        self
+    }
+
+    /// Margin to the right of the plot, px at the report size (room for
+    /// labels beyond its edge).
+    pub fn right_margin_px(mut self, px: f64) -> Self {
+        self.right_margin_px = Some(px);
+        self
+    }
+
+    /// No grid lines.
+    pub fn no_grid(mut self) -> Self {
+        self.grid = false;
+        self
+    }
+
+    /// About `count` y ticks.
+    pub fn y_ticks(mut self, count: usize) -> Self {
+        self.y_ticks = Some(count);
+        self
+    }
+
+    /// Y tick labels by `format` (e.g. [`power_of_ten`] on a log axis).
+    pub fn y_format(mut self, format: fn(&f64) -> String) -> Self {
+        self.y_format = format;
+        self
+    }
+
+    /// Draws the panel's axes over `x` and `y` (a range, or a log range) in
+    /// `area`; returns the chart to draw on.
+    pub fn draw<'a, DB: DrawingBackend + 'a, Y: AsRangedCoord<Value = f64>>(
+        &self,
+        area: &'a DrawingArea<DB, Shift>,
+        x: Range<f64>,
+        y: Y,
+    ) -> Result<ChartContext<'a, DB, Cartesian2d<RangedCoordf64, Y::CoordDescType>>, DrawError>
+    where
+        Y::CoordDescType: ValueFormatter<f64>,
+    {
+        let theme = self.theme;
+        let mut builder = ChartBuilder::on(area);
+        builder
+            .margin(theme.ipx(12.0))
+            .x_label_area_size(theme.ipx(56.0))
+            .y_label_area_size(theme.ipx(self.y_label_px));
+        if let Some(px) = self.right_margin_px {
+            builder.margin_right(theme.ipx(px));
+        }
+        if let Some((text, style)) = &self.caption {
+            builder.caption(*text, style.clone());
+        }
+        let mut chart = builder.build_cartesian_2d(x, y)?;
+        let mut mesh = chart.configure_mesh();
+        mesh.x_desc(self.x_desc)
+            .y_desc(self.y_desc)
+            .label_style(theme.tick())
+            .axis_desc_style(theme.axis())
+            .x_label_formatter(&tick)
+            .y_label_formatter(&self.y_format)
+            .bold_line_style(GRID)
+            .light_line_style(TRANSPARENT)
+            .axis_style(INK);
+        if !self.grid {
+            mesh.disable_mesh();
+        }
+        if let Some(count) = self.y_ticks {
+            mesh.y_labels(count);
+        }
+        mesh.draw()?;
+        Ok(chart)
+    }
+
+    /// Draws the panel on linear axes with `lines` (thinned to the pixel
+    /// columns, a legend entry each). Returns the chart for annotations;
+    /// draw the legend with [`legend`] at the end.
+    pub fn lines<'a, DB: DrawingBackend + 'a>(
+        &self,
+        area: &'a DrawingArea<DB, Shift>,
+        x: Range<f64>,
+        y: Range<f64>,
+        lines: &[Line],
+    ) -> Result<LinearChart<'a, DB>, DrawError> {
+        let mut chart = self.draw(area, x, y)?;
+        for line in lines {
+            draw_line(&mut chart, line, self.theme)?;
+        }
+        Ok(chart)
+    }
+}
+
+/// Clears `root` to white; returns the theme of its width.
+pub(crate) fn blank<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>) -> Result<Theme, DrawError> {
+    let theme = Theme::for_width(root.dim_in_pixel().0);
+    root.fill(&WHITE)?;
+    Ok(theme)
+}
+
+/// Clears `root` and draws `title` on top; returns the theme and the area
+/// below the title.
+pub(crate) fn titled<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+) -> Result<(Theme, DrawingArea<DB, Shift>), DrawError> {
+    let theme = blank(root)?;
+    let area = root.titled(title, theme.title())?;
+    Ok((theme, area))
+}
+
+/// The α, β chart (Eq. 9): α − 1 and 1 − β in parts per million against x,
+/// from `points` (x, α − 1, 1 − β), the deviations dimensionless; `x_desc`
+/// names x and its unit (a rotation speed in Hz, a time in s).
+pub(crate) fn rates<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
     x_desc: &str,
-    y_desc: &str,
+    points: &[(f64, f64, f64)],
 ) -> DrawResult {
-    chart
-        .configure_mesh()
-        .x_desc(x_desc)
-        .y_desc(y_desc)
-        .label_style(theme.tick())
-        .axis_desc_style(theme.axis())
-        .x_label_formatter(&tick)
-        .y_label_formatter(&tick)
-        .bold_line_style(GRID)
-        .light_line_style(TRANSPARENT)
-        .axis_style(INK)
-        .draw()?;
-    Ok(())
+    let theme = blank(root)?;
+    let alpha: Vec<(f64, f64)> = points.iter().map(|p| (p.0, 1e6 * p.1)).collect();
+    let beta: Vec<(f64, f64)> = points.iter().map(|p| (p.0, 1e6 * p.2)).collect();
+    let x = extent(points.iter().map(|p| p.0)).unwrap_or((0.0, 1.0));
+    let y = extent(alpha.iter().chain(&beta).map(|p| p.1).chain([0.0])).unwrap_or((0.0, 1.0));
+    let lines = [
+        Line { label: "α − 1 (expansion)".into(), points: alpha, colour: PAIR[1], dashed: false },
+        Line { label: "1 − β (shrinkage)".into(), points: beta, colour: PAIR[0], dashed: true },
+    ];
+    let panel = Panel::new(theme, x_desc, "deviation from 1 (ppm)").title(title);
+    let mut chart = panel.lines(root, padded(x, 0.0, 0.0), padded(y, 0.05, 0.2), &lines)?;
+    legend(&mut chart, theme, SeriesLabelPosition::UpperRight)
 }
 
 /// A tick label: the shortest decimal of the value to 6 places ("10", "0.5",
@@ -189,6 +327,25 @@ pub(crate) fn draw_line<'a, DB: DrawingBackend + 'a>(
             drawn.label(label).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + sample, y)], style));
         }
     }
+    Ok(())
+}
+
+/// Draws a dashed reference line (a fit, the linear analysis) from
+/// `ends[0]` to `ends[1]` in the second colour of a pair, `width_px` wide
+/// (px at the report size), with its legend entry `label`.
+pub(crate) fn reference_line<'a, DB: DrawingBackend + 'a, CT: CoordTranslate<From = (f64, f64)>>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    theme: Theme,
+    ends: [(f64, f64); 2],
+    width_px: f64,
+    label: String,
+) -> DrawResult {
+    let style = PAIR[1].stroke_width(theme.upx(width_px));
+    let (dash_len, gap) = dash(theme);
+    chart
+        .draw_series(DashedLineSeries::new(ends, dash_len, gap, style))?
+        .label(label)
+        .legend(move |(x, y)| DashedPathElement::new(vec![(x, y), (x + 26, y)], 6, 4, style));
     Ok(())
 }
 

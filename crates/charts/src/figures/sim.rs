@@ -2,18 +2,18 @@
 
 use std::f64::consts::PI;
 
-use plotters::coord::Shift;
-use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
+use judder_results::WaveformRow;
+
 use super::common::{
-    Axes, Line, colour_bar, dash, extent, legend, length_unit, line_chart, nice_end, padded, power_of_ten,
-    tick,
+    Area, Line, Panel, blank, colour_bar, draw_line, extent, legend, length_unit, nice_end, padded,
+    power_of_ten, reference_line, titled,
 };
+use crate::SimData;
 use crate::figure::DrawResult;
 use crate::layout::thin;
-use crate::style::{GRID, INK, PAIR, Theme, sequential_colour};
-use crate::{SimData, WaveformRow};
+use crate::style::{INK, PAIR, sequential_colour};
 
 /// The largest |x1| of each revolution, at the time it occurs: the envelope
 /// of the waveform.
@@ -45,16 +45,9 @@ fn envelope(rows: &[WaveformRow], speed_hz: f64) -> Vec<(f64, f64)> {
 
 /// Fig. 7: x1(t) with its envelope, and the envelope on a log axis with the
 /// fitted growth.
-pub(crate) fn waveform<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    title: &str,
-    data: &SimData,
-) -> DrawResult {
-    let (_, height) = root.dim_in_pixel();
-    let theme = Theme::for_width(root.dim_in_pixel().0);
-    root.fill(&WHITE)?;
-    let area = root.titled(title, theme.title())?;
-    let (top, bottom) = area.split_vertically((f64::from(height) * 0.47) as i32);
+pub(crate) fn waveform<DB: DrawingBackend>(root: &Area<DB>, title: &str, data: &SimData) -> DrawResult {
+    let (theme, area) = titled(root, title)?;
+    let (top, bottom) = area.split_vertically((f64::from(root.dim_in_pixel().1) * 0.47) as i32);
     let s = &data.summary;
     let rows = &data.waveform;
     let env = envelope(rows, s.speed_hz);
@@ -82,75 +75,34 @@ pub(crate) fn waveform<DB: DrawingBackend>(
         },
     ];
     let y_desc = format!("x1 ({unit})");
-    let axes = Axes {
-        x_desc: "time t (s)",
-        y_desc: &y_desc,
-        x: padded(t, 0.0, 0.0),
-        y: padded((-factor * peak, factor * peak), 0.05, 0.05),
-    };
-    let mut chart = line_chart(&top, theme, None, &axes, &lines)?;
+    let y = padded((-factor * peak, factor * peak), 0.05, 0.05);
+    let mut chart = Panel::new(theme, "time t (s)", &y_desc).lines(&top, padded(t, 0.0, 0.0), y, &lines)?;
     legend(&mut chart, theme, SeriesLabelPosition::UpperLeft)?;
 
     // The envelope on a log axis, and the fitted exponential over the fit
-    // window: ln|x1| = c + σω t, c the mean of ln|x1| − σω t there.
+    // window as simulation.json gives it: ln|x1| = c + σω t.
     let positive: Vec<(f64, f64)> = env.iter().copied().filter(|p| p.1 > 0.0).collect();
     let (lo, hi) = extent(positive.iter().map(|p| p.1)).unwrap_or((1e-12, 1e-9));
-    let mut chart = ChartBuilder::on(&bottom)
-        .margin(theme.ipx(12.0))
-        .x_label_area_size(theme.ipx(56.0))
-        .y_label_area_size(theme.ipx(84.0))
-        .build_cartesian_2d(padded(t, 0.0, 0.0), (lo / 2.0..hi * 2.0).log_scale())?;
-    chart
-        .configure_mesh()
-        .x_desc("time t (s)")
-        .y_desc("max|x1| per revolution (m)")
-        .x_label_formatter(&tick)
-        .y_label_formatter(&power_of_ten)
-        .label_style(theme.tick())
-        .axis_desc_style(theme.axis())
-        .bold_line_style(GRID)
-        .light_line_style(TRANSPARENT)
-        .axis_style(INK)
-        .draw()?;
+    let panel = Panel::new(theme, "time t (s)", "max|x1| per revolution (m)").y_format(power_of_ten);
+    let mut chart = panel.draw(&bottom, padded(t, 0.0, 0.0), (lo / 2.0..hi * 2.0).log_scale())?;
     let envelope_style = INK.stroke_width(theme.upx(2.0));
     let thinned = thin(&positive, |x| chart.backend_coord(&(x, 1.0)).0);
     chart
         .draw_series(LineSeries::new(thinned, envelope_style))?
         .label("envelope")
         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 26, y)], envelope_style));
-    let window: Vec<&(f64, f64)> =
-        positive.iter().filter(|p| p.0 >= s.growth_fit.start_s && p.0 <= s.growth_fit.end_s).collect();
-    if !window.is_empty() {
-        let g = s.growth_per_s;
-        let c = window.iter().map(|p| p.1.ln() - g * p.0).sum::<f64>() / window.len() as f64;
-        let (a, b) = (s.growth_fit.start_s, s.growth_fit.end_s);
-        let fit_style = PAIR[1].stroke_width(theme.upx(2.5));
-        let (dash_len, gap) = dash(theme);
-        chart
-            .draw_series(DashedLineSeries::new(
-                [(a, (c + g * a).exp()), (b, (c + g * b).exp())],
-                dash_len,
-                gap,
-                fit_style,
-            ))?
-            .label(format!("fit: σω = {g:.4} 1/s (linear analysis {:.4} 1/s)", s.linear.growth_per_s))
-            .legend(move |(x, y)| DashedPathElement::new(vec![(x, y), (x + 26, y)], 6, 4, fit_style));
-    }
+    let (g, c) = (s.growth_per_s, s.growth_fit.intercept_ln_m);
+    let (a, b) = (s.growth_fit.start_s, s.growth_fit.end_s);
+    let label = format!("fit: σω = {g:.4} 1/s (linear analysis {:.4} 1/s)", s.linear.growth_per_s);
+    reference_line(&mut chart, theme, [(a, (c + g * a).exp()), (b, (c + g * b).exp())], 2.5, label)?;
     legend(&mut chart, theme, SeriesLabelPosition::LowerRight)
 }
 
 /// Fig. 8: the amplitude spectrum of x1 up to 2.5 × its peak, and around
 /// the peak.
-pub(crate) fn spectrum<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    title: &str,
-    data: &SimData,
-) -> DrawResult {
-    let (width, _) = root.dim_in_pixel();
-    let theme = Theme::for_width(width);
-    root.fill(&WHITE)?;
-    let area = root.titled(title, theme.title())?;
-    let (left, right) = area.split_horizontally((f64::from(width) * 0.62) as i32);
+pub(crate) fn spectrum<DB: DrawingBackend>(root: &Area<DB>, title: &str, data: &SimData) -> DrawResult {
+    let (theme, area) = titled(root, title)?;
+    let (left, right) = area.split_horizontally((f64::from(root.dim_in_pixel().0) * 0.62) as i32);
     let s = &data.summary;
     let top_hz = data.spectrum[data.spectrum.len() - 1].frequency_hz;
     let x_max =
@@ -164,7 +116,7 @@ pub(crate) fn spectrum<DB: DrawingBackend>(
     let f_lin = s.linear.frequency_hz;
     // The zoom: ±2 % of the peak frequency, at least ±2 Hz.
     let half = (0.02 * f_peak).max(2.0);
-    for (panel, (lo, hi), zoomed) in
+    for (area, (lo, hi), zoomed) in
         [(&left, (0.0, x_max), false), (&right, (f_peak - half, f_peak + half), true)]
     {
         let points: Vec<(f64, f64)> = data
@@ -173,23 +125,14 @@ pub(crate) fn spectrum<DB: DrawingBackend>(
             .filter(|r| r.frequency_hz >= lo && r.frequency_hz <= hi)
             .map(|r| (r.frequency_hz, factor * r.amplitude))
             .collect();
-        let axes = Axes {
-            x_desc: "frequency (Hz)",
-            y_desc: if zoomed { "" } else { &y_desc },
-            x: lo..hi,
-            y: 0.0..y_top,
-        };
-        let caption = zoomed.then(|| (format!("around the peak, ±{half:.1} Hz"), theme.note()));
-        let mut chart =
-            line_chart(panel, theme, caption.as_ref().map(|(t, s)| (t.as_str(), s.clone())), &axes, &[])?;
-        let (dash_len, gap) = dash(theme);
-        let linear_style = PAIR[1].stroke_width(theme.upx(2.0));
-        chart
-            .draw_series(DashedLineSeries::new([(f_lin, 0.0), (f_lin, y_top)], dash_len, gap, linear_style))?
-            .label(format!("linear analysis {f_lin:.1} Hz"))
-            .legend(move |(x, y)| DashedPathElement::new(vec![(x, y), (x + 26, y)], 6, 4, linear_style));
+        let caption = format!("around the peak, ±{half:.1} Hz");
+        let panel = Panel::new(theme, "frequency (Hz)", if zoomed { "" } else { &y_desc });
+        let panel = if zoomed { panel.caption(&caption, theme.note()) } else { panel };
+        let mut chart = panel.lines(area, lo..hi, 0.0..y_top, &[])?;
+        let label = format!("linear analysis {f_lin:.1} Hz");
+        reference_line(&mut chart, theme, [(f_lin, 0.0), (f_lin, y_top)], 2.0, label)?;
         let line = Line { label: "simulation".into(), points, colour: PAIR[0], dashed: false };
-        super::common::draw_line(&mut chart, &line, theme)?;
+        draw_line(&mut chart, &line, theme)?;
         if let Some(&(f, a)) = line.points.iter().max_by(|a, b| a.1.total_cmp(&b.1)) {
             chart.draw_series([Circle::new((f, a), theme.ipx(5.0), PAIR[0].filled())])?;
             let (x, y) = chart.backend_coord(&(f, a));
@@ -204,75 +147,37 @@ pub(crate) fn spectrum<DB: DrawingBackend>(
 }
 
 /// Fig. 9: u_i and u_o over the last revolution.
-pub(crate) fn expansion<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    title: &str,
-    data: &SimData,
-) -> DrawResult {
-    let theme = Theme::for_width(root.dim_in_pixel().0);
-    root.fill(&WHITE)?;
+pub(crate) fn expansion<DB: DrawingBackend>(root: &Area<DB>, title: &str, data: &SimData) -> DrawResult {
+    let theme = blank(root)?;
     let rows = &data.profile;
     let (lo, hi) = extent(rows.iter().flat_map(|r| [r.u_i_m, r.u_o_m])).unwrap_or((-1.0, 1.0));
     let (factor, unit) = length_unit(lo.abs().max(hi.abs()));
-    let lines = [
-        Line {
-            label: "inner face u_i".into(),
-            points: rows.iter().map(|r| (r.angle_deg, factor * r.u_i_m)).collect(),
-            colour: PAIR[0],
-            dashed: false,
-        },
-        Line {
-            label: "outer face u_o".into(),
-            points: rows.iter().map(|r| (r.angle_deg, factor * r.u_o_m)).collect(),
-            colour: PAIR[1],
-            dashed: true,
-        },
-    ];
+    let lines = Line::pair(
+        ["inner face u_i", "outer face u_o"],
+        rows.iter().map(|r| (r.angle_deg, factor * r.u_i_m)).collect(),
+        rows.iter().map(|r| (r.angle_deg, factor * r.u_o_m)).collect(),
+    );
     let y_desc = format!("expansion after the pads ({unit})");
-    let axes = Axes {
-        x_desc: "disc angle (°)",
-        y_desc: &y_desc,
-        x: 0.0..360.0,
-        y: padded((factor * lo, factor * hi), 0.05, 0.25),
-    };
-    let mut chart = line_chart(root, theme, Some((title, theme.title())), &axes, &lines)?;
+    let y = padded((factor * lo, factor * hi), 0.05, 0.25);
+    let mut chart =
+        Panel::new(theme, "disc angle (°)", &y_desc).title(title).lines(root, 0.0..360.0, y, &lines)?;
     legend(&mut chart, theme, SeriesLabelPosition::UpperRight)
 }
 
 /// Fig. 10: face temperatures around the disc, unrolled and on the disc.
-pub(crate) fn hot_spots<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    title: &str,
-    data: &SimData,
-) -> DrawResult {
-    let (width, _) = root.dim_in_pixel();
-    let theme = Theme::for_width(width);
-    root.fill(&WHITE)?;
-    let area = root.titled(title, theme.title())?;
-    let (left, right) = area.split_horizontally((f64::from(width) * 0.55) as i32);
+pub(crate) fn hot_spots<DB: DrawingBackend>(root: &Area<DB>, title: &str, data: &SimData) -> DrawResult {
+    let (theme, area) = titled(root, title)?;
+    let (left, right) = area.split_horizontally((f64::from(root.dim_in_pixel().0) * 0.55) as i32);
     let rows = &data.hot_spots;
-    let (lo, hi) = extent(rows.iter().flat_map(|r| [r.inner_k, r.outer_k])).unwrap_or((0.0, 1.0));
-    let lines = [
-        Line {
-            label: "inner face".into(),
-            points: rows.iter().map(|r| (r.angle_deg, r.inner_k)).collect(),
-            colour: PAIR[0],
-            dashed: false,
-        },
-        Line {
-            label: "outer face".into(),
-            points: rows.iter().map(|r| (r.angle_deg, r.outer_k)).collect(),
-            colour: PAIR[1],
-            dashed: true,
-        },
-    ];
-    let axes = Axes {
-        x_desc: "disc angle (°)",
-        y_desc: "surface temperature (K)",
-        x: 0.0..360.0,
-        y: padded((lo, hi), 0.05, 0.25),
-    };
-    let mut chart = line_chart(&left, theme, None, &axes, &lines)?;
+    let (lo, hi) = extent(rows.iter().flat_map(|r| [r.temperature_inner_k, r.temperature_outer_k]))
+        .unwrap_or((0.0, 1.0));
+    let lines = Line::pair(
+        ["inner face", "outer face"],
+        rows.iter().map(|r| (r.angle_deg, r.temperature_inner_k)).collect(),
+        rows.iter().map(|r| (r.angle_deg, r.temperature_outer_k)).collect(),
+    );
+    let panel = Panel::new(theme, "disc angle (°)", "surface temperature (K)");
+    let mut chart = panel.lines(&left, 0.0..360.0, padded((lo, hi), 0.05, 0.25), &lines)?;
     legend(&mut chart, theme, SeriesLabelPosition::UpperRight)?;
 
     // The disc seen from the side: the inner face on the outer ring, the
@@ -296,7 +201,7 @@ pub(crate) fn hot_spots<DB: DrawingBackend>(
             let t = rows
                 .iter()
                 .filter(|r| r.angle_deg >= a0 && r.angle_deg < a1)
-                .map(|r| if inner_face { r.inner_k } else { r.outer_k })
+                .map(|r| if inner_face { r.temperature_inner_k } else { r.temperature_outer_k })
                 .fold(f64::NEG_INFINITY, f64::max);
             if !t.is_finite() {
                 continue;

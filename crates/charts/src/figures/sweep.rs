@@ -1,77 +1,105 @@
 //! The charts of a sweep: Fig. 6, the stability map, the Campbell diagram
 //! and the thermal rates of a thermal-rates sweep.
+//!
+//! A cell whose strip could not be certified (`certified = false` in
+//! roots.csv) is drawn as such: grey in the map, a hollow grey marker (and
+//! a gap in the curve) in Fig. 6 and the Campbell diagram, with a key entry
+//! "not certified"; it never sets a colour scale, a σ = 0 line or the
+//! shading of the unstable region.
 
 use std::collections::BTreeMap;
 
-use judder_det::Branch;
-use judder_model::natural_modes;
-use plotters::coord::Shift;
-use plotters::coord::types::RangedCoordf64;
+use judder_model::Branch;
+use judder_results::RootRow;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
 use super::Branches;
-use super::common::{
-    Axes, Line, SIDE_PX, boxed_text, colour_bar, dash, extent, legend, line_chart, mesh, padded, tick,
-};
-use crate::figure::DrawResult;
+use super::common::{Area, LinearChart, Panel, blank, boxed_text, colour_bar, dash, extent, padded};
+use crate::figure::{DrawError, DrawResult};
 use crate::layout::{Placer, Rect, around, thin};
 use crate::style::{
-    DIVERGING_STEPS, INK, MISSING, MUTED, PAIR, Theme, diverging_colour, diverging_level, hot_spot_colour,
-    sequential_colour,
+    DIVERGING_STEPS, INK, MISSING, MUTED, Theme, UNCERTIFIED, diverging_colour, diverging_level,
+    hot_spot_colour, sequential_colour,
 };
 use crate::{Series, SweepData};
 
-/// The series a chart shows.
-fn shown(data: &SweepData, branches: Branches) -> Vec<&Series> {
-    data.series.iter().filter(|s| branches.includes(s.branch)).collect()
+/// A sweep as a chart shows it: its results and the branches drawn.
+#[derive(Clone, Copy)]
+pub(crate) struct Shown<'a> {
+    pub data: &'a SweepData,
+    pub branches: Branches,
+}
+
+impl<'a> Shown<'a> {
+    /// The series shown.
+    fn series(self) -> Vec<&'a Series> {
+        self.data.series.iter().filter(|s| self.branches.includes(s.branch)).collect()
+    }
+}
+
+/// Width of the key column to the right of the sweep charts, px at the
+/// report size.
+const SIDE_PX: f64 = 150.0;
+
+/// Clears `root`; returns the theme, the chart area and the key column on
+/// its right.
+fn with_key<DB: DrawingBackend>(root: &Area<DB>) -> Result<(Theme, Area<DB>, Area<DB>), DrawError> {
+    let theme = blank(root)?;
+    let (main, side) = root.split_horizontally(root.dim_in_pixel().0 - theme.upx(SIDE_PX));
+    Ok((theme, main, side))
+}
+
+/// The hollow grey marker of a root whose strip is not certified, at (x, y)
+/// px or data coordinates.
+fn uncertified_marker<C>(at: C, theme: Theme) -> Circle<C, i32> {
+    Circle::new(at, theme.ipx(4.0), UNCERTIFIED.stroke_width(theme.upx(1.5)))
 }
 
 /// Fig. 6: growth rate against speed, one curve per (n, branch).
-pub(crate) fn growth<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    title: &str,
-    data: &SweepData,
-    branches: Branches,
-) -> DrawResult {
-    let (width, _) = root.dim_in_pixel();
-    let theme = Theme::for_width(width);
-    root.fill(&WHITE)?;
-    let (main, side) = root.split_horizontally(width - theme.upx(SIDE_PX));
-    let series = shown(data, branches);
+pub(crate) fn growth<DB: DrawingBackend>(root: &Area<DB>, title: &str, shown: Shown) -> DrawResult {
+    let Shown { data, branches } = shown;
+    let (theme, main, side) = with_key(root)?;
+    let series = shown.series();
     let range = data.hot_spot_range();
     let (f0, f1) = data.speed_range();
     let growth = extent(series.iter().flat_map(|s| s.points.iter().map(|p| p.growth_per_s)).chain([0.0]))
         .unwrap_or((-1.0, 1.0));
-    let mut chart = ChartBuilder::on(&main)
-        .caption(title, theme.title())
-        .margin(theme.ipx(12.0))
-        .x_label_area_size(theme.ipx(56.0))
-        .y_label_area_size(theme.ipx(76.0))
-        .build_cartesian_2d(f0..f1, padded(growth, 0.05, 0.12))?;
-    mesh(&mut chart, theme, "rotation speed f (Hz)", "growth rate σω (1/s)")?;
+    let panel =
+        Panel::new(theme, "rotation speed f (Hz)", "growth rate σω (1/s)").title(title).y_labels_px(76.0);
+    let mut chart = panel.draw(&main, f0..f1, padded(growth, 0.05, 0.12))?;
 
+    // Each curve in runs of certified roots, thinned to the pixel columns.
     let column = |x: f64| chart.backend_coord(&(x, 0.0)).0;
-    let thinned: Vec<Vec<(f64, f64)>> = series
+    let runs: Vec<Vec<Vec<(f64, f64)>>> = series
         .iter()
-        .map(|s| thin(&s.points.iter().map(|p| (p.speed_hz, p.growth_per_s)).collect::<Vec<_>>(), column))
+        .map(|s| {
+            let runs = s.points.split(|p| !p.certified).filter(|run| !run.is_empty());
+            runs.map(|run| {
+                thin(&run.iter().map(|p| (p.speed_hz, p.growth_per_s)).collect::<Vec<_>>(), column)
+            })
+            .collect()
+        })
         .collect();
-    shade_unstable(&mut chart, data, branches, range)?;
+    shade_unstable(&mut chart, shown, range)?;
     chart.draw_series(LineSeries::new([(f0, 0.0), (f1, 0.0)], INK.stroke_width(theme.upx(1.5))))?;
 
     let (dash_len, gap) = dash(theme);
-    for (s, points) in series.iter().zip(thinned) {
+    for (s, runs) in series.iter().zip(runs) {
         let colour = hot_spot_colour(s.hot_spots, range);
-        let style = colour.stroke_width(theme.upx(2.0));
-        if s.branch == Branch::InPhase {
-            // The in-phase roots stay close to zero: thinner, so the
-            // anti-phase curves read through them.
-            let style = colour.stroke_width(theme.upx(1.5));
-            chart.draw_series(DashedLineSeries::new(points, dash_len, gap, style))?;
-        } else {
-            chart.draw_series(LineSeries::new(points, style))?;
+        for points in runs {
+            if s.branch == Branch::InPhase {
+                // The in-phase roots stay close to zero: thinner, so the
+                // anti-phase curves read through them.
+                let style = colour.stroke_width(theme.upx(1.5));
+                chart.draw_series(DashedLineSeries::new(points, dash_len, gap, style))?;
+            } else {
+                chart.draw_series(LineSeries::new(points, colour.stroke_width(theme.upx(2.0))))?;
+            }
         }
     }
+    let uncertified: Vec<&RootRow> = series.iter().flat_map(|s| &s.points).filter(|p| !p.certified).collect();
+    chart.draw_series(uncertified.iter().map(|p| uncertified_marker((p.speed_hz, p.growth_per_s), theme)))?;
 
     // Peaks: every interior maximum above zero is marked; the highest of
     // each n is labelled, the tallest first, where a label fits.
@@ -82,7 +110,7 @@ pub(crate) fn growth<DB: DrawingBackend>(
     let mut best: BTreeMap<u32, (f64, f64, f64)> = BTreeMap::new();
     for s in &series {
         let colour = hot_spot_colour(s.hot_spots, range);
-        let Some(band) = band_of(data, s) else { continue };
+        let Some(band) = data.band_of(s) else { continue };
         for peak in band.peaks.iter().filter(|p| p.growth_per_s > 0.0) {
             let at = (peak.speed_hz, peak.growth_per_s);
             chart.draw_series([Circle::new(at, radius, colour.filled())])?;
@@ -107,24 +135,31 @@ pub(crate) fn growth<DB: DrawingBackend>(
         }
     }
 
-    // Key: line styles, then the colour of each hot-spot number.
+    // Key: line styles and markers, then the colour of each hot-spot number.
     let mut y = theme.ipx(60.0);
     let x = theme.ipx(10.0);
     let sample = theme.ipx(30.0);
-    let note = theme.note();
     let line_style = INK.stroke_width(theme.upx(2.0));
+    let key_text = |text: &str, y: i32| {
+        side.draw_text(text, &theme.note(), (x + sample + theme.ipx(6.0), y - theme.ipx(8.0)))
+    };
     if branches.includes(Branch::AntiPhase) {
         side.draw(&PathElement::new(vec![(x, y), (x + sample, y)], line_style))?;
-        side.draw_text("anti-phase", &note, (x + sample + theme.ipx(6.0), y - theme.ipx(8.0)))?;
+        key_text("anti-phase", y)?;
         y += theme.ipx(24.0);
     }
     if branches.includes(Branch::InPhase) {
         side.draw(&DashedPathElement::new(vec![(x, y), (x + sample, y)], dash_len, gap, line_style))?;
-        side.draw_text("in-phase", &note, (x + sample + theme.ipx(6.0), y - theme.ipx(8.0)))?;
+        key_text("in-phase", y)?;
         y += theme.ipx(24.0);
     }
     side.draw(&Circle::new((x + sample / 2, y), radius, INK.stroke_width(1)))?;
-    side.draw_text("peak", &note, (x + sample + theme.ipx(6.0), y - theme.ipx(8.0)))?;
+    key_text("peak", y)?;
+    if !uncertified.is_empty() {
+        y += theme.ipx(24.0);
+        side.draw(&uncertified_marker((x + sample / 2, y), theme))?;
+        key_text("not certified", y)?;
+    }
     y += theme.ipx(40.0);
     let (_, side_height) = side.dim_in_pixel();
     hot_spot_key(&side, theme, range, y, side_height as i32 - theme.ipx(60.0))?;
@@ -137,23 +172,19 @@ pub(crate) fn growth<DB: DrawingBackend>(
 /// opaque block; the upper envelope stays light and tells which n dominates
 /// at each speed.
 fn shade_unstable<'a, DB: DrawingBackend + 'a>(
-    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
-    data: &SweepData,
-    branches: Branches,
+    chart: &mut LinearChart<'a, DB>,
+    shown: Shown,
     range: (u32, u32),
 ) -> DrawResult {
-    let grid = grid(data, branches);
+    let grid = grid(shown);
     // The fastest-growing unstable root at each grid speed, then the
     // highest of each pixel column.
     let mut columns: Vec<(i32, Option<Top>)> = Vec::new();
     for (k, &speed) in grid.speeds.iter().enumerate() {
-        let top = grid
-            .rows
-            .iter()
-            .zip(&grid.values)
-            .filter(|(_, v)| v[k] > 0.0)
-            .max_by(|a, b| a.1[k].total_cmp(&b.1[k]))
-            .map(|(&n, v)| Top { speed_hz: speed, growth: v[k], n });
+        let top = (0..grid.rows.len())
+            .filter_map(|r| grid.trusted(r, k).filter(|v| *v > 0.0).map(|v| (r, v)))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(r, growth)| Top { speed_hz: speed, growth, n: grid.rows[r] });
         let column = chart.backend_coord(&(speed, 0.0)).0;
         match columns.last_mut() {
             Some((c, best)) if *c == column => {
@@ -200,15 +231,10 @@ struct Top {
     n: u32,
 }
 
-/// The bands.json entry of a series.
-fn band_of<'a>(data: &'a SweepData, s: &Series) -> Option<&'a judder_sweep::bands::Band> {
-    data.bands.bands.iter().find(|b| b.hot_spots == s.hot_spots && b.branch == s.branch.name())
-}
-
 /// The colour key of the hot-spot numbers: one swatch per n from `top` to
 /// `bottom` (px in `area`), n labelled as often as the space allows.
 fn hot_spot_key<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
+    area: &Area<DB>,
     theme: Theme,
     (lo, hi): (u32, u32),
     top: i32,
@@ -242,21 +268,32 @@ fn hot_spot_key<DB: DrawingBackend>(
 }
 
 /// The growth of the rightmost shown root per (row, speed), NaN where
-/// roots.csv has none, with the grid's speeds and hot-spot numbers.
+/// roots.csv has none, with the grid's speeds and hot-spot numbers, and
+/// whether each cell is certified.
 struct Grid {
     speeds: Vec<f64>,
     rows: Vec<u32>,
     values: Vec<Vec<f64>>,
+    certified: Vec<Vec<bool>>,
 }
 
-fn grid(data: &SweepData, branches: Branches) -> Grid {
-    let series = shown(data, branches);
+impl Grid {
+    /// The growth of a cell, 1/s, if roots.csv has it and it is certified.
+    fn trusted(&self, r: usize, k: usize) -> Option<f64> {
+        let v = self.values[r][k];
+        (v.is_finite() && self.certified[r][k]).then_some(v)
+    }
+}
+
+fn grid(shown: Shown) -> Grid {
+    let series = shown.series();
     let mut speeds: Vec<f64> = series.iter().flat_map(|s| s.points.iter().map(|p| p.speed_hz)).collect();
     speeds.sort_by(f64::total_cmp);
     speeds.dedup();
     let mut rows: Vec<u32> = series.iter().map(|s| s.hot_spots).collect();
     rows.dedup();
     let mut values = vec![vec![f64::NAN; speeds.len()]; rows.len()];
+    let mut certified = vec![vec![true; speeds.len()]; rows.len()];
     for s in series {
         let r = rows.binary_search(&s.hot_spots).expect("every row is listed");
         let mut k = 0;
@@ -266,9 +303,10 @@ fn grid(data: &SweepData, branches: Branches) -> Grid {
             }
             let v = &mut values[r][k];
             *v = if v.is_nan() { p.growth_per_s } else { v.max(p.growth_per_s) };
+            certified[r][k] &= p.certified;
         }
     }
-    Grid { speeds, rows, values }
+    Grid { speeds, rows, values, certified }
 }
 
 /// Cell edges of a sorted grid: midpoints, and half a step beyond the ends.
@@ -284,69 +322,70 @@ fn cell_edges(speeds: &[f64]) -> Vec<f64> {
     edges
 }
 
+/// How a cell of the stability map is filled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Fill {
+    /// No root in roots.csv.
+    Missing,
+    /// The strip's count is not certified.
+    Uncertified,
+    /// A step of the diverging scale.
+    Level(i32),
+}
+
+/// A tick label of the hot-spot axis: whole numbers only.
+fn integer_tick(v: &f64) -> String {
+    if (v - v.round()).abs() < 1e-9 { format!("{}", v.round()) } else { String::new() }
+}
+
 /// The stability map: speed × hot-spot number, coloured by growth.
-pub(crate) fn map<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    title: &str,
-    data: &SweepData,
-    branches: Branches,
-) -> DrawResult {
-    let (width, _) = root.dim_in_pixel();
-    let theme = Theme::for_width(width);
-    root.fill(&WHITE)?;
-    let (main, side) = root.split_horizontally(width - theme.upx(SIDE_PX));
-    let grid = grid(data, branches);
+pub(crate) fn map<DB: DrawingBackend>(root: &Area<DB>, title: &str, shown: Shown) -> DrawResult {
+    let (theme, main, side) = with_key(root)?;
+    let grid = grid(shown);
     if grid.speeds.is_empty() {
         return Ok(());
     }
     let edges = cell_edges(&grid.speeds);
     let (lo, hi) = (grid.rows[0], grid.rows[grid.rows.len() - 1]);
-    let limit = grid.values.iter().flatten().filter(|v| v.is_finite()).fold(0.0_f64, |m, v| m.max(v.abs()));
-    let limit = if limit > 0.0 { limit } else { 1.0 };
-    let mut chart = ChartBuilder::on(&main)
-        .caption(title, theme.title())
-        .margin(theme.ipx(12.0))
-        .x_label_area_size(theme.ipx(56.0))
-        .y_label_area_size(theme.ipx(64.0))
-        .build_cartesian_2d(edges[0]..edges[edges.len() - 1], (f64::from(lo) - 0.5)..(f64::from(hi) + 0.5))?;
     let rows = grid.rows.len();
-    let integer =
-        |v: &f64| if (v - v.round()).abs() < 1e-9 { format!("{}", v.round()) } else { String::new() };
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .x_desc("rotation speed f (Hz)")
-        .y_desc("hot spots n")
-        .y_labels(if rows <= 16 { rows + 1 } else { rows / 2 + 1 })
-        .y_label_formatter(&integer)
-        .x_label_formatter(&tick)
-        .label_style(theme.tick())
-        .axis_desc_style(theme.axis())
-        .axis_style(INK)
-        .draw()?;
+    let cells = || (0..rows).flat_map(|r| (0..grid.speeds.len()).map(move |k| (r, k)));
+    let limit = cells().filter_map(|(r, k)| grid.trusted(r, k)).fold(0.0_f64, |m, v| m.max(v.abs()));
+    let limit = if limit > 0.0 { limit } else { 1.0 };
+    let panel = Panel::new(theme, "rotation speed f (Hz)", "hot spots n").title(title).y_labels_px(64.0);
+    let y_ticks = if rows <= 16 { rows + 1 } else { rows / 2 + 1 };
+    let mut chart = panel.no_grid().y_ticks(y_ticks).y_format(integer_tick).draw(
+        &main,
+        edges[0]..edges[edges.len() - 1],
+        (f64::from(lo) - 0.5)..(f64::from(hi) + 0.5),
+    )?;
 
-    // Runs of cells of one colour step, one rectangle each.
+    // Runs of cells of one fill, one rectangle each.
+    let fill = |r: usize, k: usize| match grid.values[r][k] {
+        v if !v.is_finite() => Fill::Missing,
+        _ if !grid.certified[r][k] => Fill::Uncertified,
+        v => Fill::Level(diverging_level(v, limit)),
+    };
     for (r, &n) in grid.rows.iter().enumerate() {
         let (y0, y1) = (f64::from(n) - 0.5, f64::from(n) + 0.5);
-        let level = |v: f64| if v.is_finite() { Some(diverging_level(v, limit)) } else { None };
         let mut start = 0;
         while start < grid.speeds.len() {
-            let step = level(grid.values[r][start]);
+            let step = fill(r, start);
             let mut end = start + 1;
-            while end < grid.speeds.len() && level(grid.values[r][end]) == step {
+            while end < grid.speeds.len() && fill(r, end) == step {
                 end += 1;
             }
-            let colour = step.map_or(MISSING, diverging_colour);
+            let colour = match step {
+                Fill::Missing => MISSING,
+                Fill::Uncertified => UNCERTIFIED,
+                Fill::Level(level) => diverging_colour(level),
+            };
             chart.draw_series([Rectangle::new([(edges[start], y0), (edges[end], y1)], colour.filled())])?;
             start = end;
         }
     }
 
-    // σ = 0: the boundaries between stable and unstable cells.
-    let unstable = |r: usize, k: usize| {
-        let v = grid.values[r][k];
-        v.is_finite().then_some(v > 0.0)
-    };
+    // σ = 0: the boundaries between stable and unstable certified cells.
+    let unstable = |r: usize, k: usize| grid.trusted(r, k).map(|v| v > 0.0);
     let contour = INK.stroke_width(theme.upx(2.0));
     let mut segments: Vec<[(f64, f64); 2]> = Vec::new();
     for (r, &n) in grid.rows.iter().enumerate() {
@@ -384,34 +423,34 @@ pub(crate) fn map<DB: DrawingBackend>(
         diverging_colour(diverging_level(v, limit))
     })?;
     let x = theme.ipx(14.0);
+    let note = theme.note();
     if boundary {
         key.draw(&PathElement::new(
             vec![(x, theme.ipx(12.0)), (x + theme.ipx(28.0), theme.ipx(12.0))],
             contour,
         ))?;
-        key.draw_text("σ = 0", &theme.note(), (x + theme.ipx(34.0), theme.ipx(4.0)))?;
+        key.draw_text("σ = 0", &note, (x + theme.ipx(34.0), theme.ipx(4.0)))?;
     } else {
-        let all = if grid.values.iter().flatten().any(|v| *v > 0.0) { "unstable" } else { "stable" };
-        key.draw_text(&format!("every cell {all}:"), &theme.note(), (x, theme.ipx(4.0)))?;
-        key.draw_text("no σ = 0 line", &theme.note(), (x, theme.ipx(22.0)))?;
+        let any_unstable = cells().any(|(r, k)| unstable(r, k) == Some(true));
+        let all = if any_unstable { "unstable" } else { "stable" };
+        key.draw_text(&format!("every cell {all}:"), &note, (x, theme.ipx(4.0)))?;
+        key.draw_text("no σ = 0 line", &note, (x, theme.ipx(22.0)))?;
+    }
+    if cells().any(|(r, k)| fill(r, k) == Fill::Uncertified) {
+        let (y0, y1) = (theme.ipx(44.0), theme.ipx(58.0));
+        key.draw(&Rectangle::new([(x, y0), (x + theme.ipx(28.0), y1)], UNCERTIFIED.filled()))?;
+        key.draw_text("not certified", &note, (x + theme.ipx(34.0), theme.ipx(42.0)))?;
     }
     Ok(())
 }
 
 /// The Campbell diagram: judder frequency against speed.
-pub(crate) fn campbell<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    title: &str,
-    data: &SweepData,
-    branches: Branches,
-) -> DrawResult {
-    let (width, _) = root.dim_in_pixel();
-    let theme = Theme::for_width(width);
-    root.fill(&WHITE)?;
-    let (main, side) = root.split_horizontally(width - theme.upx(SIDE_PX));
-    let series = shown(data, branches);
+pub(crate) fn campbell<DB: DrawingBackend>(root: &Area<DB>, title: &str, shown: Shown) -> DrawResult {
+    let data = shown.data;
+    let (theme, main, side) = with_key(root)?;
+    let series = shown.series();
     let (f0, f1) = data.speed_range();
-    let modes = natural_modes(&data.params.mechanical);
+    let modes = &data.summary.natural_modes;
     let top = extent(
         series
             .iter()
@@ -419,15 +458,9 @@ pub(crate) fn campbell<DB: DrawingBackend>(
             .chain(modes.iter().map(|m| m.frequency_hz)),
     )
     .map_or(1000.0, |(_, hi)| hi * 1.05);
-    let gutter = theme.ipx(30.0);
-    let mut chart = ChartBuilder::on(&main)
-        .caption(title, theme.title())
-        .margin(theme.ipx(12.0))
-        .margin_right(gutter)
-        .x_label_area_size(theme.ipx(56.0))
-        .y_label_area_size(theme.ipx(76.0))
-        .build_cartesian_2d(f0..f1, 0.0..top)?;
-    mesh(&mut chart, theme, "rotation speed f (Hz)", "judder frequency (Hz)")?;
+    let gutter = 30.0;
+    let panel = Panel::new(theme, "rotation speed f (Hz)", "judder frequency (Hz)").title(title);
+    let mut chart = panel.y_labels_px(76.0).right_margin_px(gutter).draw(&main, f0..f1, 0.0..top)?;
     let (xs, ys) = chart.plotting_area().get_pixel_range();
 
     // Orders n·f, thin grey lines.
@@ -442,13 +475,19 @@ pub(crate) fn campbell<DB: DrawingBackend>(
     }
 
     // Unstable roots, one dot per 2 × 2 pixels (the fastest-growing root
-    // there), drawn slowest first so the fastest stay on top.
+    // there), drawn slowest first so the fastest stay on top; those of
+    // uncertified strips as hollow grey markers over them.
     let mut dots: BTreeMap<(i32, i32), (f64, f64, f64)> = BTreeMap::new();
+    let mut uncertified: BTreeMap<(i32, i32), (f64, f64)> = BTreeMap::new();
     let cell = theme.ipx(2.0).max(1);
     for s in &series {
         for p in s.points.iter().filter(|p| p.growth_per_s > 0.0 && p.frequency_hz <= top) {
             let (x, y) = chart.backend_coord(&(p.speed_hz, p.frequency_hz));
             let key = (x.div_euclid(cell), y.div_euclid(cell));
+            if !p.certified {
+                uncertified.entry(key).or_insert((p.speed_hz, p.frequency_hz));
+                continue;
+            }
             let dot = dots.entry(key).or_insert((p.speed_hz, p.frequency_hz, p.growth_per_s));
             if p.growth_per_s > dot.2 {
                 *dot = (p.speed_hz, p.frequency_hz, p.growth_per_s);
@@ -462,10 +501,15 @@ pub(crate) fn campbell<DB: DrawingBackend>(
     chart.draw_series(
         dots.iter().map(|&(f, fr, g)| Circle::new((f, fr), radius, sequential_colour(g / g_max).filled())),
     )?;
+    chart.draw_series(uncertified.values().map(|&at| uncertified_marker(at, theme)))?;
 
     // Natural frequencies of Table 3, over the dots.
-    let mut placer =
-        Placer::new(Rect { x: xs.start, y: ys.start, w: xs.end - xs.start + gutter, h: ys.end - ys.start });
+    let mut placer = Placer::new(Rect {
+        x: xs.start,
+        y: ys.start,
+        w: xs.end - xs.start + theme.ipx(gutter),
+        h: ys.end - ys.start,
+    });
     let (dash_len, gap) = dash(theme);
     let mode_style = INK.stroke_width(theme.upx(1.5));
     let note = theme.note();
@@ -503,34 +547,12 @@ pub(crate) fn campbell<DB: DrawingBackend>(
     root.draw_text("n", &small, (gx, gy))?;
 
     let (_, side_height) = side.dim_in_pixel();
-    let (bar, _) = side.split_vertically(side_height as i32 - theme.ipx(80.0));
+    let (bar, key) = side.split_vertically(side_height as i32 - theme.ipx(80.0));
     colour_bar(&bar, theme, "σω (1/s), σ > 0", (0.0, g_max), 48, |v| sequential_colour(v / g_max))?;
+    if !uncertified.is_empty() {
+        let x = theme.ipx(14.0);
+        key.draw(&uncertified_marker((x + theme.ipx(14.0), theme.ipx(12.0)), theme))?;
+        key.draw_text("not certified", &note, (x + theme.ipx(34.0), theme.ipx(4.0)))?;
+    }
     Ok(())
-}
-
-/// α and β of a thermal-rates sweep against speed.
-pub(crate) fn rates<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    title: &str,
-    data: &SweepData,
-) -> DrawResult {
-    let theme = Theme::for_width(root.dim_in_pixel().0);
-    root.fill(&WHITE)?;
-    let rows = data.rates.as_deref().unwrap_or_default();
-    let alpha: Vec<(f64, f64)> = rows.iter().map(|r| (r.speed_hz, 1e6 * (r.alpha - 1.0))).collect();
-    let beta: Vec<(f64, f64)> = rows.iter().map(|r| (r.speed_hz, 1e6 * (1.0 - r.beta))).collect();
-    let x = extent(rows.iter().map(|r| r.speed_hz)).unwrap_or((0.0, 1.0));
-    let y = extent(alpha.iter().chain(&beta).map(|p| p.1).chain([0.0])).unwrap_or((0.0, 1.0));
-    let lines = [
-        Line { label: "α − 1 (expansion)".into(), points: alpha, colour: PAIR[1], dashed: false },
-        Line { label: "1 − β (shrinkage)".into(), points: beta, colour: PAIR[0], dashed: true },
-    ];
-    let axes = Axes {
-        x_desc: "rotation speed f (Hz)",
-        y_desc: "deviation from 1 (ppm)",
-        x: padded(x, 0.0, 0.0),
-        y: padded(y, 0.05, 0.2),
-    };
-    let mut chart = line_chart(root, theme, Some((title, theme.title())), &axes, &lines)?;
-    legend(&mut chart, theme, SeriesLabelPosition::UpperRight)
 }

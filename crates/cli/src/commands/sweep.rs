@@ -77,7 +77,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         max_cells: args.max_cells,
         force: args.force,
     };
-    judder_sweep::check_size(&def, &options).map_err(|e| sweep_failure(e))?;
+    judder_sweep::check_size(&def, &options).map_err(sweep_failure)?;
     std::fs::create_dir_all(&out_dir)
         .map_err(|e| anyhow::anyhow!("cannot create output directory {}: {e}", out_dir.display()))
         .input()?;
