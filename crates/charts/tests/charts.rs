@@ -8,8 +8,8 @@ use judder_charts::{
     plot_directory,
 };
 
-use common::{SweepFixture, png_size, sim_into, thermal_into};
-use judder_results::ResultsError;
+use common::{SweepFixture, png_size, rerecord, sim_into, thermal_into};
+use judder_results::{ResultsError, SWEEP_RUN, THERMAL_RUN};
 
 /// A directory with a small thermal-rates sweep, a thermal run and a
 /// simulation.
@@ -190,21 +190,30 @@ fn missing_and_malformed_results_are_input_errors_naming_the_file() {
     SweepFixture::small().write(dir.path());
     let roots = dir.path().join("roots.csv");
     let text = std::fs::read_to_string(&roots).unwrap();
+    // Changed after the run wrote it: the manifest refuses it, naming it.
     std::fs::write(&roots, text.replacen("anti-phase", "sideways", 1)).unwrap();
+    let message = Results::load(dir.path()).unwrap_err().to_string();
+    assert!(message.contains("roots.csv") && message.contains("changed"), "{message}");
+    // Malformed as written (recorded by the manifest): the reader names the
+    // file, the line and the field.
+    rerecord(dir.path(), SWEEP_RUN);
     let err = Results::load(dir.path()).unwrap_err();
     let message = err.to_string();
     assert!(err.is_input() && message.contains("roots.csv") && message.contains("line 2"), "{message}");
     // The σ of the first in-phase row (line 3) is not a number.
     std::fs::write(&roots, text.replace(",in-phase,", ",in-phase,x")).unwrap();
+    rerecord(dir.path(), SWEEP_RUN);
     let message = Results::load(dir.path()).unwrap_err().to_string();
     assert!(
         message.contains("roots.csv") && message.contains("line 3") && message.contains("sigma"),
         "{message}"
     );
     std::fs::write(&roots, &text).unwrap();
+    rerecord(dir.path(), SWEEP_RUN);
 
     let summary = dir.path().join("summary.json");
     std::fs::write(&summary, "{\"schema_version\": 1").unwrap();
+    rerecord(dir.path(), SWEEP_RUN);
     let err = Results::load(dir.path()).unwrap_err();
     assert!(err.is_input() && err.to_string().contains("summary.json"), "{err}");
     std::fs::remove_file(&summary).unwrap();
@@ -226,6 +235,7 @@ fn malformed_thermal_and_simulation_files_are_named() {
     let dir = tempfile::tempdir().unwrap();
     thermal_into(dir.path());
     std::fs::write(dir.path().join("thermal.csv"), "t_s,mean_k\n0,293\n").unwrap();
+    rerecord(dir.path(), THERMAL_RUN);
     let err = Results::load(dir.path()).unwrap_err();
     assert!(err.to_string().contains("thermal.csv") && err.to_string().contains("surface_inner_k"), "{err}");
 

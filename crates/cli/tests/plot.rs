@@ -123,7 +123,9 @@ fn bad_input_is_exit_2_naming_the_file() {
     let roots = out.join("roots.csv");
     let text = std::fs::read_to_string(&roots).unwrap();
     std::fs::write(&roots, text.replacen("true", "maybe", 1)).unwrap();
-    assert_input_error(&["plot", s(&out)], "roots.csv: line 2: certified \"maybe\"");
+    // Changed after the sweep wrote it: refused by the manifest check.
+    assert_input_error(&["plot", s(&out)], "roots.csv");
+    assert_input_error(&["plot", s(&out)], "cut short or changed");
     std::fs::remove_file(&roots).unwrap();
     assert_input_error(&["plot", s(&out)], "roots.csv is missing");
     assert_input_error(&["plot", s(&out), "--format", "gif"], "gif");

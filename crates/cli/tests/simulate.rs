@@ -101,9 +101,10 @@ fn out_writes_every_file() {
     let leftovers: Vec<_> = std::fs::read_dir(&out)
         .unwrap()
         .map(|e| e.unwrap().file_name().into_string().unwrap())
-        .filter(|n| n.starts_with('.'))
+        .filter(|n| n.starts_with('.') && n != ".lock")
         .collect();
     assert!(leftovers.is_empty(), "{leftovers:?}");
+    assert!(out.join("manifest.json").exists());
 }
 
 #[test]

@@ -147,7 +147,7 @@ fn bad_sweeps_exit_2_with_one_line() {
         (
             "huge.json",
             Some(
-                r#"{"speed_hz": {"from": 1, "to": 100000, "step": 0.0001}, "hot_spots": {"from": 1, "to": 300}}"#,
+                r#"{"speed_hz": {"from": 1, "to": 1000, "step": 0.0001}, "hot_spots": {"from": 1, "to": 300}}"#,
             ),
             "--force",
         ),
@@ -170,10 +170,11 @@ fn bad_sweeps_exit_2_with_one_line() {
     let run = judder(&["bands", empty.to_str().unwrap()]);
     assert_eq!(run.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&run.stderr).contains("bands.json"));
+    // A bands.json no run recorded is not read.
     write(&empty, "bands.json", "{\"schema_version\": 1, \"bands\": [{]}");
     let run = judder(&["bands", empty.to_str().unwrap()]);
     assert_eq!(run.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&run.stderr).contains("bands.json"));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("manifest.json"));
 }
 
 #[test]

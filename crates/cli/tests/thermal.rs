@@ -102,8 +102,10 @@ fn out_writes_both_files() {
     assert_eq!(last[0], 398.0);
     assert_eq!((last[4], last[5]), (number(&v, "alpha"), number(&v, "beta")));
     assert!(rows.iter().all(|r| r[4] > 1.0 && r[5] < 1.0));
-    let leftovers = std::fs::read_dir(&out).unwrap().count();
-    assert_eq!(leftovers, 2, "only the two files, no temporaries");
+    let mut files: Vec<String> =
+        std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+    files.sort();
+    assert_eq!(files, [".lock", "manifest.json", "revolutions.csv", "thermal.csv"], "no temporaries");
 }
 
 #[test]

@@ -7,6 +7,7 @@ mod error;
 mod lock;
 mod params_file;
 mod read;
+pub mod strict;
 
 pub use atomic::{
     AtomicFile, TEMPORARY_MARK, atomic_write, atomic_write_unsynced, atomic_write_with,

@@ -23,13 +23,12 @@ pub struct DirLock {
 }
 
 impl DirLock {
-    /// Creates `dir` if needed and takes its lock, recording `holder` (e.g.
-    /// the command line) with the process id and the time; fails at once,
-    /// naming the current holder, when another process has it.
+    /// Takes the lock of the existing directory `dir`, recording `holder`
+    /// (e.g. the command line) with the process id and the time; fails at
+    /// once, naming the current holder, when another process has it.
     pub fn acquire(dir: &Path, holder: &str) -> Result<Self, IoError> {
         let path = dir.join(LOCK_FILE);
         let write_error = |source| IoError::Write { path: path.clone(), source };
-        std::fs::create_dir_all(dir).map_err(|source| IoError::Write { path: dir.to_owned(), source })?;
         let mut file = OpenOptions::new()
             .read(true)
             .write(true)

@@ -33,7 +33,8 @@ pub use error::ResultsError;
 pub use integrity::{HashingWriter, sha256_hex};
 pub use json::{MAX_JSON_BYTES, check_schema, read_json, to_json_text, write_json};
 pub use manifest::{
-    FileEntry, MANIFEST_JSON, MANIFEST_SCHEMA_VERSION, Manifest, RunEntry, begin_run, finish_run, verify_run,
+    FileEntry, MANIFEST_JSON, MANIFEST_SCHEMA_VERSION, Manifest, RunEntry, RunWriter, begin_run, finish_run,
+    verify_run,
 };
 pub use simulation::{
     AgreementDoc, GrowthFitDoc, HOTSPOTS_CSV, HotSpotMapDoc, HotSpotRow, LinearDoc, PROFILE_CSV, ProfileRow,

@@ -134,6 +134,20 @@ pub fn finish_run(
 /// interrupted or its files come from different runs.
 pub fn verify_run(dir: &Path, kind: &str, files: &[&str]) -> Result<RunEntry, ResultsError> {
     let manifest_path = dir.join(MANIFEST_JSON);
+    for &name in files {
+        if !dir.join(name).exists() {
+            return Err(ResultsError::Missing {
+                path: dir.join(name),
+                reason: format!("the directory holds no finished {kind} run"),
+            });
+        }
+    }
+    if !manifest_path.exists() {
+        return Err(ResultsError::Missing {
+            path: manifest_path,
+            reason: "no judder run finished writing into this directory (an interrupted run?)".to_owned(),
+        });
+    }
     let manifest = Manifest::read(dir)?;
     let Some(entry) = manifest.runs.get(kind) else {
         return Err(ResultsError::Malformed {
@@ -173,6 +187,53 @@ pub fn verify_run(dir: &Path, kind: &str, files: &[&str]) -> Result<RunEntry, Re
         }
     }
     Ok(entry.clone())
+}
+
+/// Writes the files of one run and records them in the manifest: the
+/// run's entry is removed by [`RunWriter::begin`] and written again, with
+/// every file's length and SHA-256, by [`RunWriter::finish`]. Hold the
+/// directory's lock (`judder_io::DirLock`) while it lives.
+pub struct RunWriter<'a> {
+    dir: &'a Path,
+    kind: &'a str,
+    files: Vec<FileEntry>,
+}
+
+impl<'a> RunWriter<'a> {
+    /// Starts writing run `kind` into `dir` (created if missing).
+    pub fn begin(dir: &'a Path, kind: &'a str) -> Result<Self, ResultsError> {
+        std::fs::create_dir_all(dir)
+            .map_err(|source| judder_io::IoError::Write { path: dir.to_owned(), source })?;
+        begin_run(dir, kind)?;
+        Ok(Self { dir, kind, files: Vec::new() })
+    }
+
+    /// Writes a CSV file of the run (header and rows), atomically.
+    pub fn csv<'r, R: crate::Row + 'r>(
+        &mut self,
+        name: &str,
+        rows: impl IntoIterator<Item = &'r R>,
+    ) -> Result<(), ResultsError> {
+        let mut bytes = format!("{}\n", R::header_line()).into_bytes();
+        crate::write_rows(&mut bytes, rows).expect("writing to memory cannot fail");
+        self.bytes(name, &bytes)
+    }
+
+    /// Writes a JSON document of the run, atomically.
+    pub fn json<T: Serialize>(&mut self, name: &str, value: &T) -> Result<(), ResultsError> {
+        self.bytes(name, crate::to_json_text(value).as_bytes())
+    }
+
+    fn bytes(&mut self, name: &str, bytes: &[u8]) -> Result<(), ResultsError> {
+        judder_io::atomic_write(&self.dir.join(name), bytes)?;
+        self.files.push(FileEntry::of_bytes(name, bytes));
+        Ok(())
+    }
+
+    /// Records the run's files in the manifest.
+    pub fn finish(self, generation: &str) -> Result<(), ResultsError> {
+        finish_run(self.dir, self.kind, generation, self.files)
+    }
 }
 
 #[cfg(test)]

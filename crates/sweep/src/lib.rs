@@ -106,6 +106,8 @@ pub fn run_sweep(
     let started = Instant::now();
     check_size(def, options)?;
     let out = &options.out_dir;
+    std::fs::create_dir_all(out)
+        .map_err(|source| SweepError::Io(judder_io::IoError::Write { path: out.clone(), source }))?;
     let _lock = judder_io::DirLock::acquire(out, &format!("judder sweep {}", def.name()))?;
     let store = Store::in_dir(out);
     remove_temporary_files(out)?;

@@ -26,6 +26,23 @@ pub const PAPER_SWEEP: &str = include_str!("../../../sweeps/paper-fig6.json");
 
 /// Largest sweep file read, bytes (a list of a million speeds fits).
 pub const MAX_SWEEP_FILE_BYTES: u64 = 64 << 20;
+/// Rotation speeds accepted, Hz: a car's disc turns at up to ~50 Hz; far
+/// beyond, the model (and the 1e-9 Hz rounding of grid speeds) means
+/// nothing.
+pub const SPEED_RANGE_HZ: (f64, f64) = (1e-3, 1e3);
+/// Smallest speed step, Hz (grid speeds are rounded to 1e-9 Hz).
+pub const MIN_SPEED_STEP_HZ: f64 = 1e-6;
+/// Most speeds of one sweep.
+pub const MAX_SPEEDS: u64 = 1_000_000_000;
+/// Longest braking time of the thermal-rates mode, s.
+pub const MAX_BRAKING_TIME_S: f64 = 600.0;
+/// Largest time-step refinement of the thermal-rates mode.
+pub const MAX_REFINE: u32 = 16;
+/// Largest |σ| of a search region (far left the delay term vanishes, far
+/// right the neutral chain of roots).
+pub const MAX_SIGMA: f64 = 5.0;
+/// Longest sweep name, characters.
+pub const MAX_NAME_CHARS: usize = 100;
 
 /// A sweep file as written.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -45,10 +62,10 @@ pub struct SweepFile {
     /// Hot-spot numbers.
     pub hot_spots: HotSpotAxis,
     /// Thermal rates α, β.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "judder_io::strict::object")]
     pub rates: RatesSpec,
     /// Search range of σ for every strip.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "judder_io::strict::object")]
     pub region: SigmaRange,
 }
 
@@ -57,8 +74,8 @@ fn default_name() -> String {
 }
 
 /// Rotation speeds: a range with a step, or a list.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(untagged, deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
 pub enum SpeedAxis {
     /// from, from + step, …, to (inclusive), Hz.
     Range {
@@ -77,13 +94,102 @@ pub enum SpeedAxis {
 }
 
 /// Hot-spot numbers from..=to.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct HotSpotAxis {
     /// Smallest hot-spot number, ≥ 1.
     pub from: i64,
     /// Largest hot-spot number.
     pub to: i64,
+}
+
+/// Reads the keys of one JSON object, refusing repeated ones, and names
+/// unknown keys with the `known` list.
+struct KeyedObject<'a> {
+    what: &'a str,
+    known: &'a [&'a str],
+}
+
+impl KeyedObject<'_> {
+    fn key<E: serde::de::Error>(&self, key: &str, seen: &mut Vec<String>) -> Result<(), E> {
+        if !self.known.contains(&key) {
+            return Err(E::custom(format!(
+                "unknown key `{key}` in {} (known: {})",
+                self.what,
+                self.known.join(", ")
+            )));
+        }
+        if seen.iter().any(|k| k == key) {
+            return Err(E::custom(format!("key `{key}` is given twice in {}", self.what)));
+        }
+        seen.push(key.to_owned());
+        Ok(())
+    }
+}
+
+impl<'de> Deserialize<'de> for SpeedAxis {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = SpeedAxis;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("speed_hz as {\"from\": F, \"to\": T, \"step\": S} or {\"values\": [...]} (Hz)")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<SpeedAxis, A::Error> {
+                let object = KeyedObject { what: "speed_hz", known: &["from", "to", "step", "values"] };
+                let mut seen = Vec::new();
+                let (mut from, mut to, mut step, mut values) = (None, None, None, None);
+                while let Some(key) = map.next_key::<String>()? {
+                    object.key(&key, &mut seen)?;
+                    match key.as_str() {
+                        "from" => from = Some(map.next_value::<f64>()?),
+                        "to" => to = Some(map.next_value::<f64>()?),
+                        "step" => step = Some(map.next_value::<f64>()?),
+                        _ => values = Some(map.next_value::<Vec<f64>>()?),
+                    }
+                }
+                match (from, to, step, values) {
+                    (Some(from), Some(to), Some(step), None) => Ok(SpeedAxis::Range { from, to, step }),
+                    (None, None, None, Some(values)) => Ok(SpeedAxis::Values { values }),
+                    _ => Err(serde::de::Error::custom(
+                        "speed_hz needs from, to and step (a range, Hz), or values (a list, Hz), not a mix",
+                    )),
+                }
+            }
+        }
+        d.deserialize_map(V)
+    }
+}
+
+impl<'de> Deserialize<'de> for HotSpotAxis {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = HotSpotAxis;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("hot_spots as {\"from\": N1, \"to\": N2} (whole numbers)")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<HotSpotAxis, A::Error> {
+                let object = KeyedObject { what: "hot_spots", known: &["from", "to"] };
+                let mut seen = Vec::new();
+                let (mut from, mut to) = (None, None);
+                while let Some(key) = map.next_key::<String>()? {
+                    object.key(&key, &mut seen)?;
+                    let value: f64 = map.next_value()?;
+                    if value.fract() != 0.0 || value.abs() > 1e15 {
+                        return Err(serde::de::Error::custom(format!(
+                            "hot_spots.{key} must be a whole number, got {value}"
+                        )));
+                    }
+                    if key == "from" { from = Some(value as i64) } else { to = Some(value as i64) }
+                }
+                match (from, to) {
+                    (Some(from), Some(to)) => Ok(HotSpotAxis { from, to }),
+                    _ => Err(serde::de::Error::custom("hot_spots needs both from and to")),
+                }
+            }
+        }
+        d.deserialize_map(V)
+    }
 }
 
 /// σ range searched in every strip.
@@ -167,7 +273,8 @@ impl SweepDefinition {
         self.sigma_range
     }
 
-    /// Number of grid cells (speeds × hot-spot numbers).
+    /// Number of grid cells (speeds × hot-spot numbers): at most 1e9 ×
+    /// 1e4, so the product cannot overflow.
     pub fn cells(&self) -> u64 {
         self.speeds.len() as u64 * self.hot_spots.len() as u64
     }
@@ -265,7 +372,7 @@ pub fn paper_sweep() -> SweepDefinition {
 /// `base` is the directory `params_file` is relative to.
 pub fn parse_sweep(text: &str, origin: &str, base: &Path) -> Result<SweepDefinition, SweepError> {
     let invalid = |message: String| SweepError::Invalid { origin: origin.to_owned(), message };
-    let file: SweepFile = serde_json::from_str(text).map_err(|e| invalid(e.to_string()))?;
+    let file: SweepFile = judder_io::strict::from_object_str(text).map_err(|e| invalid(e.to_string()))?;
     let params = match (&file.params, &file.params_file) {
         (Some(_), Some(_)) => return Err(invalid("give either `params` or `params_file`, not both".into())),
         (Some(doc), None) => doc
@@ -279,8 +386,12 @@ pub fn parse_sweep(text: &str, origin: &str, base: &Path) -> Result<SweepDefinit
         || file.name == "."
         || file.name == ".."
         || file.name.chars().any(char::is_control)
+        || file.name.chars().count() > MAX_NAME_CHARS
     {
-        return Err(invalid(format!("`name` must be a plain directory name, got {:?}", file.name)));
+        return Err(invalid(format!(
+            "`name` must be a plain directory name of at most {MAX_NAME_CHARS} characters, got {:?}",
+            file.name
+        )));
     }
     let speeds = expand_speeds(&file.speed_hz).map_err(invalid)?;
     let h = file.hot_spots;
@@ -299,16 +410,26 @@ pub fn parse_sweep(text: &str, origin: &str, base: &Path) -> Result<SweepDefinit
             ThermalRates { alpha, beta }.validate().map_err(|e| invalid(format!("rates: {e}")))?;
         }
         RatesSpec::Thermal { braking_time_s, refine } => {
-            if !(braking_time_s.is_finite() && braking_time_s > 0.0) {
-                return Err(invalid(format!("rates.braking_time_s must be positive, got {braking_time_s}")));
+            if !(braking_time_s.is_finite() && braking_time_s > 0.0 && braking_time_s <= MAX_BRAKING_TIME_S) {
+                return Err(invalid(format!(
+                    "rates.braking_time_s must be positive and at most {MAX_BRAKING_TIME_S} s (a long \
+                     mountain descent), got {braking_time_s}"
+                )));
             }
-            if refine == 0 {
-                return Err(invalid("rates.refine must be at least 1".into()));
+            if !(1..=MAX_REFINE).contains(&refine) {
+                return Err(invalid(format!("rates.refine must be from 1 to {MAX_REFINE}, got {refine}")));
             }
         }
     }
     let r = file.region;
     Region::new(r.sigma_min, r.sigma_max, 0.0, 1.0).map_err(|e| invalid(format!("region: {e}")))?;
+    if !(r.sigma_min < 0.0 && r.sigma_max > 0.0 && r.sigma_min >= -MAX_SIGMA && r.sigma_max <= MAX_SIGMA) {
+        return Err(invalid(format!(
+            "region must reach from σ < 0 to σ > 0 within ±{MAX_SIGMA} (the verdict needs both sides of \
+             σ = 0), got [{}, {}]",
+            r.sigma_min, r.sigma_max
+        )));
+    }
     Ok(SweepDefinition {
         name: file.name.clone(),
         file_sha256: hex(&Sha256::digest(text.as_bytes())),
@@ -328,31 +449,38 @@ fn snap(speed: f64) -> f64 {
 }
 
 fn expand_speeds(axis: &SpeedAxis) -> Result<SpeedGrid, String> {
+    let (lo, hi) = SPEED_RANGE_HZ;
+    let in_range = |key: &str, v: f64| {
+        if v.is_finite() && (lo..=hi).contains(&v) {
+            Ok(())
+        } else {
+            Err(format!("speed_hz.{key} must be a rotation speed from {lo} to {hi} Hz, got {v}"))
+        }
+    };
     let grid = match *axis {
         SpeedAxis::Range { from, to, step } => {
-            for (key, v) in [("from", from), ("to", to), ("step", step)] {
-                if !v.is_finite() {
-                    return Err(format!("speed_hz.{key} must be a finite number, got {v}"));
-                }
-            }
-            if step <= 0.0 {
-                return Err(format!("speed_hz.step must be positive, got {step}"));
+            in_range("from", from)?;
+            in_range("to", to)?;
+            if !(step.is_finite() && step >= MIN_SPEED_STEP_HZ) {
+                return Err(format!("speed_hz.step must be at least {MIN_SPEED_STEP_HZ} Hz, got {step}"));
             }
             if to < from {
                 return Err(format!("speed_hz range is reversed: from {from} to {to}"));
             }
-            let intervals = ((to - from) / step * (1.0 + 1e-12)).floor();
-            if intervals >= usize::MAX as f64 / 2.0 {
-                return Err(format!("speed_hz range has about {intervals:e} speeds"));
+            // At most (1e3 − 1e-3)/1e-6 ≈ 1e9 intervals: fits every integer type.
+            let intervals = ((to - from) / step * (1.0 + 1e-12)).floor() as u64;
+            let count = intervals + 1;
+            if count > MAX_SPEEDS {
+                return Err(format!("speed_hz range has {count} speeds, more than {MAX_SPEEDS}"));
             }
-            SpeedGrid::Range { from, step, count: intervals as usize + 1 }
+            SpeedGrid::Range { from, step, count: count as usize }
         }
         SpeedAxis::Values { ref values } => {
             if values.is_empty() {
                 return Err("speed_hz.values is empty".into());
             }
-            if let Some(v) = values.iter().find(|v| !v.is_finite()) {
-                return Err(format!("speed_hz.values must be finite numbers, got {v}"));
+            for &v in values {
+                in_range("values", v)?;
             }
             if values.windows(2).any(|w| w[1] <= w[0]) {
                 return Err("speed_hz.values must be strictly increasing".into());
@@ -360,9 +488,6 @@ fn expand_speeds(axis: &SpeedAxis) -> Result<SpeedGrid, String> {
             SpeedGrid::Values(values.clone())
         }
     };
-    if grid.at(0) <= 0.0 {
-        return Err(format!("rotation speeds must be positive, got {} Hz", grid.at(0)));
-    }
     Ok(grid)
 }
 
@@ -419,6 +544,55 @@ mod tests {
             (r#"{"speed_hz": {"from": 10, "to": 20, "step": 1}}"#, "hot_spots"),
             (r#"{"speed_hz": {"from": 10, "to": 20, "step": 0}, "hot_spots": {"from": 1, "to": 3}}"#, "step"),
             (
+                r#"{"speed_hz": {"from": 10, "to": 20, "step": 1e-300}, "hot_spots": {"from": 1, "to": 3}}"#,
+                "step",
+            ),
+            (
+                r#"{"speed_hz": {"from": 1e300, "to": 1e300, "step": 1}, "hot_spots": {"from": 1, "to": 1}}"#,
+                "from 0.001 to 1000 Hz",
+            ),
+            (
+                r#"{"speed_hz": {"from": 1, "to": 2251799813685249, "step": 1}, "hot_spots": {"from": 1, "to": 8192}}"#,
+                "speed_hz.to",
+            ),
+            (
+                r#"{"speed_hz": {"from": 1, "to": 2, "stpe": 1}, "hot_spots": {"from": 1, "to": 1}}"#,
+                "unknown key `stpe`",
+            ),
+            (r#"{"speed_hz": {"from": 1, "to": 2}, "hot_spots": {"from": 1, "to": 1}}"#, "from, to and step"),
+            (r#"{"speed_hz": [1, 2, 3], "hot_spots": {"from": 1, "to": 1}}"#, "speed_hz as"),
+            (r#"{"speed_hz": {"values": [3]}, "hot_spots": [1, 2]}"#, "hot_spots as"),
+            (r#"{"speed_hz": {"values": [3]}, "hot_spots": {"from": 1.5, "to": 2}}"#, "whole number"),
+            (
+                r#"{"speed_hz": {"values": [3]}, "hot_spots": {"from": 1, "to": 2}, "region": []}"#,
+                "expected an object",
+            ),
+            (
+                r#"{"speed_hz": {"values": [3]}, "hot_spots": {"from": 1, "to": 2}, "rates": ["fixed"]}"#,
+                "expected an object",
+            ),
+            (
+                r#"{"speed_hz": {"values": [3]}, "hot_spots": {"from": 1, "to": 2}, "params": {"mechanical": [1, 2]}}"#,
+                "object",
+            ),
+            (
+                r#"{"speed_hz": {"values": [3]}, "hot_spots": {"from": 1, "to": 2}, "params": {"mechanical": {"m1": 1, "m1": 2}}}"#,
+                "twice",
+            ),
+            (
+                r#"{"name": "a", "name": "b", "speed_hz": {"values": [3]}, "hot_spots": {"from": 1, "to": 2}}"#,
+                "duplicate field",
+            ),
+            (r#"[1, 2]"#, "expected an object"),
+            (
+                r#"{"speed_hz": {"values": [3]}, "hot_spots": {"from": 1, "to": 2}, "rates": {"mode": "thermal", "braking_time_s": 671572}}"#,
+                "braking_time_s",
+            ),
+            (
+                r#"{"speed_hz": {"values": [3]}, "hot_spots": {"from": 1, "to": 2}, "region": {"sigma_min": 0.1}}"#,
+                "region",
+            ),
+            (
                 r#"{"speed_hz": {"from": 10, "to": 20, "step": -1}, "hot_spots": {"from": 1, "to": 3}}"#,
                 "step",
             ),
@@ -428,7 +602,7 @@ mod tests {
             ),
             (
                 r#"{"speed_hz": {"from": 0, "to": 10, "step": 1}, "hot_spots": {"from": 1, "to": 3}}"#,
-                "positive",
+                "rotation speed",
             ),
             (r#"{"speed_hz": {"values": []}, "hot_spots": {"from": 1, "to": 3}}"#, "empty"),
             (r#"{"speed_hz": {"values": [3, 2]}, "hot_spots": {"from": 1, "to": 3}}"#, "increasing"),

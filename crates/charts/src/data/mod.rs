@@ -66,6 +66,14 @@ fn missing(dir: &Path, name: &str, needed_by: &str) -> ChartError {
     .into()
 }
 
+/// Checks the files `names` of run `kind` in `dir` against the directory's
+/// manifest: they must be those the run wrote, whole and unchanged, and all
+/// of one generation.
+fn verify(dir: &Path, kind: &str, names: &[&str]) -> Result<(), ChartError> {
+    judder_results::verify_run(dir, kind, names)?;
+    Ok(())
+}
+
 /// Requires each of `names` to be in `dir`, as companions of `marker`.
 fn require(dir: &Path, marker: &str, names: &[&str]) -> Result<(), ChartError> {
     match names.iter().find(|name| !dir.join(name).exists()) {

@@ -4,8 +4,8 @@
 use std::path::Path;
 
 use judder_results::{
-    HOTSPOTS_CSV, HotSpotRow, PROFILE_CSV, ProfileRow, SIMULATION_JSON, SPECTRUM_CSV, SimulationDoc,
-    SpectrumRow, WAVEFORM_CSV, WaveformRow,
+    HOTSPOTS_CSV, HotSpotRow, PROFILE_CSV, ProfileRow, SIMULATION_JSON, SIMULATION_RUN, SPECTRUM_CSV,
+    SimulationDoc, SpectrumRow, WAVEFORM_CSV, WaveformRow,
 };
 
 use super::{read_sorted, require};
@@ -30,6 +30,11 @@ impl SimData {
     /// Reads the five files of a simulation; all must be there.
     pub fn load(dir: &Path) -> Result<Self, ChartError> {
         require(dir, WAVEFORM_CSV, &[SPECTRUM_CSV, PROFILE_CSV, HOTSPOTS_CSV, SIMULATION_JSON])?;
+        super::verify(
+            dir,
+            SIMULATION_RUN,
+            &[WAVEFORM_CSV, SPECTRUM_CSV, PROFILE_CSV, HOTSPOTS_CSV, SIMULATION_JSON],
+        )?;
         let waveform = read_sorted(dir, WAVEFORM_CSV, "t_s", |r: &WaveformRow| r.t_s, 2)?;
         let spectrum = read_sorted(dir, SPECTRUM_CSV, "frequency_hz", |r: &SpectrumRow| r.frequency_hz, 2)?;
         let profile = read_sorted(dir, PROFILE_CSV, "angle_deg", |r: &ProfileRow| r.angle_deg, 2)?;

@@ -5,7 +5,8 @@ use std::path::Path;
 
 use judder_model::{Branch, Params};
 use judder_results::{
-    BANDS_JSON, Band, BandsFile, RATES_CSV, ROOTS_CSV, RateRow, ResultsError, RootRow, SUMMARY_JSON, Summary,
+    BANDS_JSON, Band, BandsFile, RATES_CSV, ROOTS_CSV, RateRow, ResultsError, RootRow, SUMMARY_JSON,
+    SWEEP_RUN, Summary,
 };
 
 use super::{read_sorted, require};
@@ -42,6 +43,11 @@ impl SweepData {
     /// summary.json must all be there, rates.csv is read when present.
     pub fn load(dir: &Path) -> Result<Self, ChartError> {
         require(dir, ROOTS_CSV, &[BANDS_JSON, SUMMARY_JSON])?;
+        let mut files = vec![ROOTS_CSV, BANDS_JSON, SUMMARY_JSON];
+        if dir.join(RATES_CSV).exists() {
+            files.push(RATES_CSV);
+        }
+        super::verify(dir, SWEEP_RUN, &files)?;
         let series = read_roots(&dir.join(ROOTS_CSV))?;
         let bands = BandsFile::read(dir)?;
         let summary = Summary::read(dir)?;

@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use judder_results::{REVOLUTIONS_CSV, RevolutionRow, THERMAL_CSV, ThermalRow};
+use judder_results::{REVOLUTIONS_CSV, RevolutionRow, THERMAL_CSV, THERMAL_RUN, ThermalRow};
 
 use super::read_sorted;
 use crate::ChartError;
@@ -20,6 +20,11 @@ impl ThermalData {
     /// Reads thermal.csv (at least two rows, increasing time) and
     /// revolutions.csv when present.
     pub fn load(dir: &Path) -> Result<Self, ChartError> {
+        let mut files = vec![THERMAL_CSV];
+        if dir.join(REVOLUTIONS_CSV).exists() {
+            files.push(REVOLUTIONS_CSV);
+        }
+        super::verify(dir, THERMAL_RUN, &files)?;
         let samples = read_sorted(dir, THERMAL_CSV, "t_s", |r: &ThermalRow| r.t_s, 2)?;
         let revolutions = dir.join(REVOLUTIONS_CSV).exists();
         let revolutions = revolutions

@@ -14,9 +14,10 @@ use judder_model::{Branch, Params, natural_modes};
 use judder_results::{
     AgreementDoc, BANDS_JSON, Band, BandStats, BandsFile, Counts, GrowthFitDoc, HOTSPOTS_CSV, HotSpotMapDoc,
     HotSpotRow, Interval, LinearDoc, NaturalModeDoc, PROFILE_CSV, Peak, ProfileRow, RATES_CSV,
-    REVOLUTIONS_CSV, ROOTS_CSV, RateRow, RevolutionRow, RootRow, RunInfo, SCHEMA_VERSION, SIMULATION_JSON,
-    SIMULATION_SCHEMA_VERSION, SPECTRUM_CSV, SUMMARY_JSON, SimulationDoc, SpectrumDoc, SpectrumRow, Summary,
-    SweepInfo, THERMAL_CSV, ThermalRow, WAVEFORM_CSV, WaveformRow, WorkStats, write_csv, write_json,
+    REVOLUTIONS_CSV, ROOTS_CSV, RateRow, RevolutionRow, RootRow, RunInfo, RunWriter, SCHEMA_VERSION,
+    SIMULATION_JSON, SIMULATION_RUN, SIMULATION_SCHEMA_VERSION, SPECTRUM_CSV, SUMMARY_JSON, SWEEP_RUN,
+    SimulationDoc, SpectrumDoc, SpectrumRow, Summary, SweepInfo, THERMAL_CSV, THERMAL_RUN, ThermalRow,
+    WAVEFORM_CSV, WaveformRow, WorkStats,
 };
 use serde_json::json;
 
@@ -181,12 +182,13 @@ impl SweepFixture {
     /// Writes roots.csv, bands.json, summary.json (and rates.csv in the
     /// thermal-rates mode) into `dir`.
     pub fn write(&self, dir: &Path) {
+        let mut run = RunWriter::begin(dir, SWEEP_RUN).unwrap();
         let rows = self.rows();
-        write_csv(&dir.join(ROOTS_CSV), &rows).unwrap();
+        run.csv(ROOTS_CSV, &rows).unwrap();
         let bands = self.bands();
         let edges =
             bands.iter().flat_map(|b| &b.unstable).flat_map(|i| [i.from_hz, i.to_hz]).flatten().count();
-        write_json(&dir.join(BANDS_JSON), &BandsFile::new(bands)).unwrap();
+        run.json(BANDS_JSON, &BandsFile::new(bands)).unwrap();
         let speeds = self.speeds();
         if self.thermal_rates {
             let rates: Vec<RateRow> = speeds
@@ -197,7 +199,7 @@ impl SweepFixture {
                     beta: 1.0 - 2.8e-6 * (1.0 + 0.02 * (speed_hz - 39.0)),
                 })
                 .collect();
-            write_csv(&dir.join(RATES_CSV), &rates).unwrap();
+            run.csv(RATES_CSV, &rates).unwrap();
         }
         let strips = self.hot_spots.clone().count();
         let cells = (speeds.len() * strips) as u64;
@@ -239,7 +241,8 @@ impl SweepFixture {
                 resumed_units: 0,
             },
         };
-        write_json(&dir.join(SUMMARY_JSON), &summary).unwrap();
+        run.json(SUMMARY_JSON, &summary).unwrap();
+        run.finish("fixture sweep").unwrap();
     }
 }
 
@@ -266,6 +269,7 @@ fn golden_max(g: &impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
 /// thermal.csv and revolutions.csv of a 2 s run at 41.39 Hz: a rising
 /// sawtooth of the face temperature, the mean and thickness following it.
 pub fn thermal_into(dir: &Path) {
+    let mut run = RunWriter::begin(dir, THERMAL_RUN).unwrap();
     let period = 1.0 / 41.39;
     let samples: Vec<ThermalRow> = (0..=2000)
         .map(|k| {
@@ -283,7 +287,7 @@ pub fn thermal_into(dir: &Path) {
             }
         })
         .collect();
-    write_csv(&dir.join(THERMAL_CSV), &samples).unwrap();
+    run.csv(THERMAL_CSV, &samples).unwrap();
     let revolutions: Vec<RevolutionRow> = (0..80)
         .map(|k| {
             let u_in_m = 0.028 + 1e-7 * k as f64;
@@ -297,13 +301,15 @@ pub fn thermal_into(dir: &Path) {
             }
         })
         .collect();
-    write_csv(&dir.join(REVOLUTIONS_CSV), &revolutions).unwrap();
+    run.csv(REVOLUTIONS_CSV, &revolutions).unwrap();
+    run.finish("fixture thermal run").unwrap();
 }
 
 /// The five files of a 2 s simulation at 41.39 Hz with 10 hot spots: x1
 /// growing at 1.694 1/s at 414 Hz from 1 µm, its spectrum, u_i, u_o and the
 /// face temperatures over the last revolution, and simulation.json.
 pub fn sim_into(dir: &Path) {
+    let mut run = RunWriter::begin(dir, SIMULATION_RUN).unwrap();
     let (growth, f) = (1.694, 414.14);
     let waveform: Vec<WaveformRow> = (0..=8000)
         .map(|k| {
@@ -319,20 +325,20 @@ pub fn sim_into(dir: &Path) {
             }
         })
         .collect();
-    write_csv(&dir.join(WAVEFORM_CSV), &waveform).unwrap();
+    run.csv(WAVEFORM_CSV, &waveform).unwrap();
     let spectrum: Vec<SpectrumRow> = (0..4000)
         .map(|k| {
             let frequency_hz = k as f64 * 0.5;
             SpectrumRow { frequency_hz, amplitude: 3e-5 / (1.0 + ((frequency_hz - f) / 1.5).powi(2)) }
         })
         .collect();
-    write_csv(&dir.join(SPECTRUM_CSV), &spectrum).unwrap();
+    run.csv(SPECTRUM_CSV, &spectrum).unwrap();
     let angles = (0..720).map(|k| (k as f64 * 0.5, (10.0 * (k as f64 * 0.5).to_radians()).sin()));
     let profile: Vec<ProfileRow> = angles
         .clone()
         .map(|(angle_deg, s)| ProfileRow { angle_deg, u_i_m: 4e-5 * s, u_o_m: -3.5e-5 * s })
         .collect();
-    write_csv(&dir.join(PROFILE_CSV), &profile).unwrap();
+    run.csv(PROFILE_CSV, &profile).unwrap();
     let hot_spots: Vec<HotSpotRow> = angles
         .map(|(angle_deg, s)| HotSpotRow {
             angle_deg,
@@ -340,7 +346,7 @@ pub fn sim_into(dir: &Path) {
             temperature_outer_k: 836.0 - 180.0 * s,
         })
         .collect();
-    write_csv(&dir.join(HOTSPOTS_CSV), &hot_spots).unwrap();
+    run.csv(HOTSPOTS_CSV, &hot_spots).unwrap();
     let steps_per_rev = 2219;
     let doc = SimulationDoc {
         schema_version: SIMULATION_SCHEMA_VERSION,
@@ -400,7 +406,21 @@ pub fn sim_into(dir: &Path) {
             max_outer_k: 1016.0,
         },
     };
-    write_json(&dir.join(SIMULATION_JSON), &doc).unwrap();
+    run.json(SIMULATION_JSON, &doc).unwrap();
+    run.finish("fixture simulation").unwrap();
+}
+
+/// Records the files of run `kind` in `dir` as they are now, as if the run
+/// had written them (to test how readers treat the content itself).
+pub fn rerecord(dir: &Path, kind: &str) {
+    let entry = judder_results::Manifest::read(dir).unwrap().runs.remove(kind).expect("a recorded run");
+    let files = entry
+        .files
+        .iter()
+        .filter(|f| dir.join(&f.name).exists())
+        .map(|f| judder_results::FileEntry::of_file(dir, &f.name).unwrap())
+        .collect();
+    judder_results::finish_run(dir, kind, &entry.generation, files).unwrap();
 }
 
 /// Width and height of a PNG from its IHDR chunk.

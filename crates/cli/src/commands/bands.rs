@@ -76,6 +76,8 @@ pub fn print_bands(file: &BandsFile, top: Option<usize>) {
 }
 
 pub fn run(args: &Args) -> Result<(), Failure> {
+    judder_results::verify_run(&args.dir, judder_results::SWEEP_RUN, &[judder_results::BANDS_JSON])
+        .input()?;
     let file = BandsFile::read(&args.dir).input()?;
     if args.json {
         let mut sorted = sorted(&file);

@@ -36,6 +36,18 @@ impl ParamsArg {
     }
 }
 
+/// Takes the lock of a directory a command writes into (created if
+/// missing): exit 2 naming the holder when another process writes there.
+pub fn lock(dir: &std::path::Path, command: &str) -> Result<judder_io::DirLock, Failure> {
+    std::fs::create_dir_all(dir)
+        .map_err(|e| anyhow::anyhow!("cannot create output directory {}: {e}", dir.display()))
+        .input()?;
+    judder_io::DirLock::acquire(dir, command).map_err(|e| match e {
+        judder_io::IoError::Locked { .. } => Failure::Input(e.into()),
+        other => Failure::Runtime(other.into()),
+    })
+}
+
 /// Prints a serialisable value as pretty JSON on stdout.
 pub fn print_json<T: serde::Serialize>(value: &T) -> Result<(), Failure> {
     let text = serde_json::to_string_pretty(value).map_err(|e| Failure::Runtime(e.into()))?;

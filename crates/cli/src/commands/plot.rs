@@ -84,6 +84,8 @@ pub fn after_sweep(dir: &Path, verbose: bool) -> Result<(), Failure> {
 }
 
 fn draw(dir: &Path, options: &PlotOptions, verbose: bool) -> Result<(), Failure> {
+    // Lock only a directory that exists; otherwise reading it reports why.
+    let _lock = if dir.is_dir() { Some(super::lock(dir, "judder plot")?) } else { None };
     let outcome = plot_directory(dir, options).map_err(classify)?;
     if verbose {
         let charts = outcome.written.len() / options.formats.len().max(1);

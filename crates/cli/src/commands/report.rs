@@ -48,6 +48,8 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         },
         program: format!("judder {}", env!("CARGO_PKG_VERSION")),
     };
+    // Lock only a directory that exists; otherwise reading it reports why.
+    let _lock = if args.dir.is_dir() { Some(super::lock(&args.dir, "judder report")?) } else { None };
     let path = write_report(&args.dir, &options).map_err(classify)?;
     println!("wrote {}", path.display());
     Ok(())

@@ -8,8 +8,8 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use judder_model::{Params, ThermalRates};
 use judder_results::{
     AgreementDoc, GrowthFitDoc, HOTSPOTS_CSV, HotSpotMapDoc, HotSpotRow, LinearDoc, PROFILE_CSV, ProfileRow,
-    SIMULATION_JSON, SIMULATION_SCHEMA_VERSION, SPECTRUM_CSV, SimulationDoc, SpectrumDoc, SpectrumRow,
-    WAVEFORM_CSV, WaveformRow, write_csv, write_json,
+    RunWriter, SIMULATION_JSON, SIMULATION_RUN, SIMULATION_SCHEMA_VERSION, SPECTRUM_CSV, SimulationDoc,
+    SpectrumDoc, SpectrumRow, WAVEFORM_CSV, WaveformRow,
 };
 use judder_sim::{
     Analysis, AnalysisOptions, DEFAULT_DTV_M, DEFAULT_DURATION_S, DEFAULT_INITIAL_X1_M, HotSpotMap,
@@ -264,7 +264,9 @@ fn simulate(
 }
 
 fn write_files(dir: &Path, outcome: &Outcome) -> Result<(), Failure> {
+    let _lock = super::lock(dir, "judder simulate")?;
     let runtime = |e: judder_results::ResultsError| Failure::Runtime(e.into());
+    let mut writer = RunWriter::begin(dir, SIMULATION_RUN).map_err(runtime)?;
     let run = &outcome.run;
     let waveform: Vec<WaveformRow> = run
         .waveform
@@ -278,7 +280,7 @@ fn write_files(dir: &Path, outcome: &Outcome) -> Result<(), Failure> {
             u_o_m: s.u_o,
         })
         .collect();
-    write_csv(&dir.join(WAVEFORM_CSV), &waveform).map_err(runtime)?;
+    writer.csv(WAVEFORM_CSV, &waveform).map_err(runtime)?;
     let spectrum = &outcome.analysis.spectrum;
     let rows: Vec<SpectrumRow> = spectrum
         .amplitude
@@ -286,7 +288,7 @@ fn write_files(dir: &Path, outcome: &Outcome) -> Result<(), Failure> {
         .enumerate()
         .map(|(k, &amplitude)| SpectrumRow { frequency_hz: spectrum.frequency_hz(k), amplitude })
         .collect();
-    write_csv(&dir.join(SPECTRUM_CSV), &rows).map_err(runtime)?;
+    writer.csv(SPECTRUM_CSV, &rows).map_err(runtime)?;
     let revolution = &run.last_revolution;
     let profile: Vec<ProfileRow> = (0..revolution.u_i.len())
         .map(|j| ProfileRow {
@@ -295,7 +297,7 @@ fn write_files(dir: &Path, outcome: &Outcome) -> Result<(), Failure> {
             u_o_m: revolution.u_o[j],
         })
         .collect();
-    write_csv(&dir.join(PROFILE_CSV), &profile).map_err(runtime)?;
+    writer.csv(PROFILE_CSV, &profile).map_err(runtime)?;
     let map = &outcome.map;
     let hot_spots: Vec<HotSpotRow> = (0..map.angle_deg.len())
         .map(|j| HotSpotRow {
@@ -304,8 +306,12 @@ fn write_files(dir: &Path, outcome: &Outcome) -> Result<(), Failure> {
             temperature_outer_k: map.outer_k[j],
         })
         .collect();
-    write_csv(&dir.join(HOTSPOTS_CSV), &hot_spots).map_err(runtime)?;
-    write_json(&dir.join(SIMULATION_JSON), &outcome.json).map_err(runtime)
+    writer.csv(HOTSPOTS_CSV, &hot_spots).map_err(runtime)?;
+    writer.json(SIMULATION_JSON, &outcome.json).map_err(runtime)?;
+    let json = &outcome.json;
+    writer
+        .finish(&format!("{} Hz, {} s, M = {}", json.speed_hz, json.duration_s, json.steps_per_rev))
+        .map_err(runtime)
 }
 
 fn print_summary(outcome: &Outcome, out: Option<&Path>) {

@@ -3,7 +3,7 @@
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
-use judder_results::{REVOLUTIONS_CSV, RevolutionRow, THERMAL_CSV, ThermalRow, write_csv};
+use judder_results::{REVOLUTIONS_CSV, RevolutionRow, RunWriter, THERMAL_CSV, THERMAL_RUN, ThermalRow};
 use judder_thermal::{ThermalHistory, ThermalRun, simulate};
 use serde::Serialize;
 
@@ -153,9 +153,9 @@ pub fn run(args: &Args) -> Result<(), Failure> {
 }
 
 fn write_files(dir: &Path, history: &ThermalHistory) -> Result<(), Failure> {
-    std::fs::create_dir_all(dir)
-        .map_err(|e| anyhow::anyhow!("cannot create output directory {}: {e}", dir.display()))
-        .input()?;
+    let _lock = super::lock(dir, "judder thermal")?;
+    let runtime = |e: judder_results::ResultsError| Failure::Runtime(e.into());
+    let mut run = RunWriter::begin(dir, THERMAL_RUN).map_err(runtime)?;
     let samples: Vec<ThermalRow> = history
         .samples
         .iter()
@@ -167,7 +167,7 @@ fn write_files(dir: &Path, history: &ThermalHistory) -> Result<(), Failure> {
             thickness_m: s.thickness_m,
         })
         .collect();
-    write_csv(&dir.join(THERMAL_CSV), &samples).map_err(|e| Failure::Runtime(e.into()))?;
+    run.csv(THERMAL_CSV, &samples).map_err(runtime)?;
     let revolutions: Vec<RevolutionRow> = history
         .revolutions
         .iter()
@@ -180,5 +180,7 @@ fn write_files(dir: &Path, history: &ThermalHistory) -> Result<(), Failure> {
             beta: r.beta,
         })
         .collect();
-    write_csv(&dir.join(REVOLUTIONS_CSV), &revolutions).map_err(|e| Failure::Runtime(e.into()))
+    run.csv(REVOLUTIONS_CSV, &revolutions).map_err(runtime)?;
+    run.finish(&format!("omega {} rad/s, {} steps", history.omega_rad_s, history.total_steps))
+        .map_err(runtime)
 }
