@@ -30,6 +30,14 @@ pub enum IoError {
         /// Who holds its lock, as recorded in its lock file.
         holder: String,
     },
+    /// A `--set KEY=VALUE` that cannot be used.
+    #[error("--set {text}: {message}")]
+    Setting {
+        /// The argument as given (at most 80 characters).
+        text: String,
+        /// What is wrong.
+        message: String,
+    },
     /// The file is larger than the reader accepts.
     #[error("{path} is larger than {limit} bytes; is it the right file?")]
     TooLarge {

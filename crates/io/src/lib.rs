@@ -7,6 +7,7 @@ mod error;
 mod lock;
 mod params_file;
 mod read;
+mod setting;
 pub mod strict;
 
 pub use atomic::{
@@ -19,6 +20,7 @@ pub use params_file::{
     MAX_PARAMS_BYTES, ParamsDocument, document_from_json, load_document, load_params, params_from_json,
 };
 pub use read::{LineCapped, MAX_LINE_BYTES, read_capped, read_text_capped};
+pub use setting::{Setting, parse_setting};
 
 /// Shortest text that reads back as exactly `x` (Rust's `{:?}` for f64:
 /// round-trip, with an exponent for very small or large magnitudes).
