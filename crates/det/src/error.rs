@@ -16,7 +16,7 @@ pub enum DetError {
     /// The hot-spot number is beyond the range the model is meaningful for.
     #[error(
         "hot-spot number {0} is beyond {max}: far out the neutral delay system has a chain of \
-         roots whose real part grows like ln|s|/(2π), a limit of the model (MODEL.md §5)",
+         roots whose real part grows like ln|s|/(2π), a limit of the model (docs/model.md §5)",
         max = crate::MAX_HOT_SPOTS
     )]
     HotSpotsTooLarge(i64),

@@ -1,7 +1,7 @@
 //! The characteristic determinant of the hot-judder delay system and its
 //! certified roots.
 //!
-//! [`CharacteristicMatrix`] forms A(s) of MODEL.md §5 for one operating point
+//! [`CharacteristicMatrix`] forms A(s) of docs/model.md §5 for one operating point
 //! (rotation speed, thermal rates α, β) and evaluates ln det A and the
 //! logarithmic derivative tr(A⁻¹ dA/ds) without overflow. [`find_roots`]
 //! returns every root in a rectangle with a count certified by the argument
@@ -40,10 +40,10 @@ use num_complex::Complex64;
 
 /// Largest hot-spot number accepted. Beyond a few thousand the neutral chain
 /// of roots (real part ~ ln|s|/2π) dominates and the model says nothing
-/// useful about pad/disc contact (MODEL.md §5).
+/// useful about pad/disc contact (docs/model.md §5).
 pub const MAX_HOT_SPOTS: i64 = 10_000;
 
-/// Default search range of σ for a strip, MODEL.md §5 and the CLI contract.
+/// Default search range of σ for a strip, docs/model.md §5 and the CLI contract.
 pub const DEFAULT_SIGMA_RANGE: (f64, f64) = (-0.5, 0.5);
 
 /// One root of a strip with everything a user reads off it.

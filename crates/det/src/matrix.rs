@@ -1,4 +1,4 @@
-//! The characteristic matrix A(s) of MODEL.md §5 and its derivative.
+//! The characteristic matrix A(s) of docs/model.md §5 and its derivative.
 
 use std::f64::consts::TAU;
 
@@ -38,7 +38,7 @@ impl Evaluation {
 /// A(s; ω, α, β) for one operating point: the 5×5 matrix of the
 /// Laplace-transformed delay equations (10)–(14) in the scaled time τ = ωt,
 /// so that one revolution is 2π and a root s = σ + iN has N oscillations per
-/// revolution (MODEL.md §5).
+/// revolution (docs/model.md §5).
 ///
 /// Internally the thermal columns are scaled by 1/max(1, β|e^{−2πs}|), so
 /// neither A nor its determinant overflows for any finite s; the scaling is a

@@ -67,7 +67,7 @@ impl Region {
     }
 
     /// The strip of hot-spot number `hot_spots`: N − ½ ≤ Im s ≤ N + ½ and
-    /// σ in [`sigma_min`, `sigma_max`] (MODEL.md §5).
+    /// σ in [`sigma_min`, `sigma_max`] (docs/model.md §5).
     pub fn strip(hot_spots: u32, sigma_min: f64, sigma_max: f64) -> Result<Self, DetError> {
         if hot_spots == 0 {
             return Err(DetError::HotSpots(0));

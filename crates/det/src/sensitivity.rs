@@ -11,7 +11,7 @@
 //!
 //! (the first-order perturbation of a nonlinear eigenvalue; e.g. Güttel &
 //! Tisseur, "The nonlinear eigenvalue problem", Acta Numerica 26, 2017,
-//! §2.3). Every ∂A/∂θ is the analytic derivative of the entries of MODEL.md
+//! §2.3). Every ∂A/∂θ is the analytic derivative of the entries of docs/model.md
 //! §5. The denominator vanishes at a double root: the
 //! [`RootDerivatives::condition`] figure |y|·|(∂A/∂s)x| / |yᵀ(∂A/∂s)x|
 //! (≥ 1, rows equilibrated) says how close the root is to one.

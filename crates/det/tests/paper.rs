@@ -1,4 +1,4 @@
-//! Reference values from the paper (MODEL.md §6) and from an independent
+//! Reference values from the paper (docs/model.md §8) and from an independent
 //! NumPy implementation (dense LU of A(s), Gauss–Legendre contour moments,
 //! Newton polishing) for cases the paper does not give.
 

@@ -53,7 +53,7 @@ mod tests {
     use super::*;
 
     /// Table 3 of the paper: 273 Hz (1, 0.9495, 0.5822) and
-    /// 400 Hz (1, 0.8620, −0.07); the third mode lies near 2.3 kHz (MODEL.md §4).
+    /// 400 Hz (1, 0.8620, −0.07); the third mode lies near 2.3 kHz (docs/model.md §5.2).
     #[test]
     fn table_3_natural_modes() {
         let modes = natural_modes(&MechanicalParams::paper());

@@ -1,7 +1,7 @@
 use crate::{Group, ParamError, ParamKey};
 
 /// Mechanical parameters of the 3-degree-of-freedom caliper/disc model
-/// (Table 2 of the paper, MODEL.md §2).
+/// (Table 2 of the paper, docs/model.md §3).
 ///
 /// Inner (`i`) and outer (`o`) pad contacts are separate parameters: an
 /// asymmetric pad pair is a real design question.
@@ -69,7 +69,7 @@ impl MechanicalParams {
 }
 
 /// Thermal parameters of the Section 2 finite-difference model
-/// (Table 1 of the paper, MODEL.md §2).
+/// (Table 1 of the paper, docs/model.md §3).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ThermalParams {
     /// Friction coefficient μ, dimensionless.
@@ -162,7 +162,7 @@ pub struct ThermalRates {
 }
 
 impl ThermalRates {
-    /// α = β = 1, the rates behind the paper's Fig. 6 (MODEL.md §5).
+    /// α = β = 1, the rates behind the paper's Fig. 6 (docs/model.md §5).
     pub const UNIT: Self = Self { alpha: 1.0, beta: 1.0 };
 
     /// Checks that both rates are finite and positive.

@@ -13,7 +13,7 @@
 //! The model is linear: the response scales with the initial disturbance,
 //! and its growth rate and frequency are those of the rightmost
 //! characteristic root. Their agreement is the project's strongest check of
-//! both halves of the program (MODEL.md §7).
+//! both halves of the program (docs/model.md §7).
 //!
 //! Units are SI (m, s, Hz, K). This crate does no I/O.
 

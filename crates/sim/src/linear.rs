@@ -8,7 +8,7 @@ use judder_model::{MechanicalParams, ThermalRates};
 
 use crate::SimError;
 
-/// Default hot-spot range of the comparison, 1..=30 (MODEL.md §5: far out
+/// Default hot-spot range of the comparison, 1..=30 (docs/model.md §5: far out
 /// the neutral chain of roots, not pad contact, sets the real part).
 pub const DEFAULT_HOT_SPOT_RANGE: RangeInclusive<u32> = 1..=30;
 

@@ -1,4 +1,4 @@
-//! The simulation against the linear analysis (MODEL.md §6–7, issue 5).
+//! The simulation against the linear analysis (docs/model.md §7–8, issue 5).
 //!
 //! Section 3.4 of the paper integrates Eqs. (10)–(14) at 41.39 Hz: x1 grows
 //! (Fig. 7), its spectrum over 9–10 s peaks at 413.9 Hz (Fig. 8; 414.14 Hz
@@ -101,7 +101,7 @@ fn thirteen_hot_spots_at_31_84_hz() {
     assert!((c.linear.root.frequency_hz - 414.10).abs() < 0.01, "{:?}", c.linear.root);
 }
 
-/// α ≠ 1 and β < 1 (MODEL.md §5: both choices must be available) enter the
+/// α ≠ 1 and β < 1 (docs/model.md §5: both choices must be available) enter the
 /// simulation exactly as the characteristic matrix: β = 0.995 lowers every σ
 /// by ln(β)/2π and α = 1.2 strengthens the thermal feedback.
 #[test]

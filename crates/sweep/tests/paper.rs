@@ -1,4 +1,4 @@
-//! The paper's Fig. 6 sweep (MODEL.md §6): the n = 10 anti-phase growth peaks
+//! The paper's Fig. 6 sweep (docs/model.md §8): the n = 10 anti-phase growth peaks
 //! at 41.39 Hz with judder at 413.9 Hz, and for every n the anti-phase peak
 //! satisfies speed × n ≈ 414 Hz (judder frequency ≈ the 400 Hz mode).
 

@@ -1,4 +1,4 @@
-//! The disc temperature model of Section 2 (MODEL.md §3): an explicit
+//! The disc temperature model of Section 2 (docs/model.md §4): an explicit
 //! finite-difference solution of the 1-D heat equation through the disc
 //! thickness, heated under the pads for 1/6 of every revolution and cooled by
 //! rotating-disc convection and radiation for the other 5/6; from it the mean

@@ -1,5 +1,5 @@
 //! The run configuration, its step plan (Δt, M, Eq. 6) and the surface fluxes
-//! (Eqs. 1–2 and the cooling law of MODEL.md §3).
+//! (Eqs. 1–2 and the cooling law of docs/model.md §4).
 
 use std::f64::consts::PI;
 
@@ -130,7 +130,7 @@ impl ThermalRun {
     }
 }
 
-/// The resolved grid and time step of one run (MODEL.md §3, Eq. 6).
+/// The resolved grid and time step of one run (docs/model.md §4, Eq. 6).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepPlan {
     /// Node spacing Δz = H/(n−2), m (faces at nodes 1 and n−1).
@@ -219,7 +219,7 @@ pub fn heat_flux_in(params: &ThermalParams, omega_rad_s: f64) -> f64 {
 }
 
 /// Rotating-disc convection coefficient h = f(Pr)·λ0·√(ω/ν0), W/(m²·K)
-/// (MODEL.md §3; 32.6 at ω = 251 rad/s).
+/// (docs/model.md §4; 32.6 at ω = 251 rad/s).
 pub fn convection_coefficient(params: &ThermalParams, omega_rad_s: f64) -> f64 {
     params.convection_coefficient * params.air_conductivity * (omega_rad_s / params.air_viscosity).sqrt()
 }
@@ -264,7 +264,7 @@ impl Fluxes {
     }
 }
 
-/// Cooling-loss ratio q_out(T_w)/q_in at angular speed ω (MODEL.md §3: the
+/// Cooling-loss ratio q_out(T_w)/q_in at angular speed ω (docs/model.md §4: the
 /// paper's check, 0.397 % at ω = 251 rad/s; this formula gives 0.395 %),
 /// dimensionless fraction, for the unscaled pad. Infinite when q_in = 0
 /// (μ = 0).
@@ -280,7 +280,7 @@ pub fn loss_ratio(params: &ThermalParams, omega_rad_s: f64) -> f64 {
 mod tests {
     use super::*;
 
-    /// Table 1 and MODEL.md §3: q_in = 1.021e7 W/m², h = 32.6 W/(m²K) and a
+    /// Table 1 and docs/model.md §4: q_in = 1.021e7 W/m², h = 32.6 W/(m²K) and a
     /// cooling loss of 0.395 % (the paper prints 0.397 %) at ω = 251 rad/s.
     #[test]
     fn paper_fluxes_at_251_rad_s() {

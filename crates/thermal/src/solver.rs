@@ -1,4 +1,4 @@
-//! The explicit finite-difference solver of MODEL.md §3: the node buffers,
+//! The explicit finite-difference solver of docs/model.md §4: the node buffers,
 //! the Eq. 5 stencil, the ghost-node flux boundary, and the revolution loop
 //! that samples u_in, u_out.
 
@@ -460,7 +460,7 @@ mod tests {
     }
 
     /// Sampled one step late (after the first heating step), β exceeds 1
-    /// when u measures the heat content: the artefact MODEL.md §3 warns of,
+    /// when u measures the heat content: the artefact docs/model.md §4 warns of,
     /// and why u_in is taken before that step. (By Eq. 7/8 the face swing
     /// hides it in the first revolutions.)
     #[test]

@@ -1,4 +1,4 @@
-//! The Section 2 model against the paper and MODEL.md §3: Table 1's example
+//! The Section 2 model against the paper and docs/model.md §4: Table 1's example
 //! at ω = 251 rad/s, the claims α > 1 > β of Section 2.3, convergence in Δt,
 //! energy conservation, and the parallel rates of issue 4.
 
@@ -13,7 +13,7 @@ fn paper_10_s() -> ThermalHistory {
     simulate(&ThermalParams::paper(), &ThermalRun::new(251.0, 10.0)).unwrap()
 }
 
-/// Table 1 / MODEL.md §3 at ω = 251 rad/s: q_in = 1.021e7 W/m²,
+/// Table 1 / docs/model.md §4 at ω = 251 rad/s: q_in = 1.021e7 W/m²,
 /// h = 32.6 W/(m²K), cooling loss 0.395 % ± 0.005 (the paper prints 0.397 %),
 /// and the default step K = 4 × M_min = 4 × 24.
 #[test]
@@ -57,7 +57,7 @@ fn mean_temperature_after_10_s_matches_the_energy_balance() {
     let hottest = h.samples.iter().map(|s| s.surface_inner_k).fold(0.0, f64::max);
     let q_out_max = h.h_w_m2k * (hottest - 293.0) + 0.2 * 5.67e-8 * (hottest.powi(4) - 293f64.powi(4));
     assert!(h.heat_lost_j_m2 > 0.0 && h.heat_lost_j_m2 < 2.0 * q_out_max * 10.0 * 5.0 / 6.0);
-    // Lost: exactly Δt Σ q_out(T_s) over the cooling steps, q_out of MODEL.md §3
+    // Lost: exactly Δt Σ q_out(T_s) over the cooling steps, q_out of docs/model.md §4
     // at each face's temperature at the start of the step.
     let every = simulate(&p, &ThermalRun { max_samples: 100_000, ..ThermalRun::new(251.0, 10.0) }).unwrap();
     assert_eq!(every.samples.len() as u64, every.total_steps + 1);
@@ -88,7 +88,7 @@ fn mean_temperature_after_10_s_matches_the_energy_balance() {
 }
 
 /// Section 2.3: "α and β must always satisfy α > 1 and β < 1", both close
-/// to 1 (MODEL.md: within about 1e-5), at every revolution of a 10 s braking,
+/// to 1 (docs/model.md: within about 1e-5), at every revolution of a 10 s braking,
 /// for speeds across the paper's 10–100 Hz.
 #[test]
 fn alpha_above_and_beta_below_one_at_every_revolution() {

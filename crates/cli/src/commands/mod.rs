@@ -19,7 +19,7 @@ use crate::failure::{Failure, InputContext};
 /// `--params FILE`, shared by every command that needs a parameter set.
 #[derive(Debug, Clone, clap::Args)]
 pub struct ParamsArg {
-    /// Parameter file (JSON, keys as in MODEL.md §2, e.g.
+    /// Parameter file (JSON, keys as in docs/model.md §3, e.g.
     /// {"mechanical": {"ki": 5e6}, "thermal": {"mu": 0.4}}); keys not given keep
     /// the paper's values. Default: the paper's Tables 1 and 2.
     #[arg(long, value_name = "FILE")]
