@@ -25,6 +25,7 @@ mod integrity;
 mod json;
 mod manifest;
 mod simulation;
+mod study;
 mod sweep;
 mod table;
 mod thermal;
@@ -40,6 +41,10 @@ pub use simulation::{
     AgreementDoc, GrowthFitDoc, HOTSPOTS_CSV, HotSpotMapDoc, HotSpotRow, LinearDoc, PROFILE_CSV, ProfileRow,
     SIMULATION_JSON, SIMULATION_SCHEMA_VERSION, SPECTRUM_CSV, SimulationDoc, SpectrumDoc, SpectrumRow,
     WAVEFORM_CSV, WaveformRow,
+};
+pub use study::{
+    AxisDoc, STUDY_CSV, STUDY_JSON, STUDY_RUN, STUDY_SCHEMA_VERSION, SetDoc, StudyDoc, StudyRow, WORST_CSV,
+    read_study_table, study_table, worst_band,
 };
 pub use sweep::{
     BANDS_JSON, Band, BandStats, BandsFile, Cell, CellRoot, Checkpoint, Counts, Interval, NaturalModeDoc,

@@ -224,7 +224,8 @@ impl<'a> RunWriter<'a> {
         self.bytes(name, crate::to_json_text(value).as_bytes())
     }
 
-    fn bytes(&mut self, name: &str, bytes: &[u8]) -> Result<(), ResultsError> {
+    /// Writes a file of the run with these exact bytes, atomically.
+    pub fn bytes(&mut self, name: &str, bytes: &[u8]) -> Result<(), ResultsError> {
         judder_io::atomic_write(&self.dir.join(name), bytes)?;
         self.files.push(FileEntry::of_bytes(name, bytes));
         Ok(())

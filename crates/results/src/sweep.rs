@@ -164,6 +164,9 @@ pub struct Band {
     pub peak: Option<Peak>,
     /// Every interior local maximum, refined, increasing in speed.
     pub peaks: Vec<Peak>,
+    /// Share of the grid's speeds at which the series' root has σ > 0
+    /// (certified cells), in [0, 1].
+    pub unstable_fraction: f64,
 }
 
 /// bands.json.

@@ -117,6 +117,8 @@ struct Track {
     /// The labelled root at the previous two grid speeds (present or not),
     /// for the continuity check.
     previous: [Option<Point>; 2],
+    /// Grid points with σ > 0.
+    unstable_points: u64,
 }
 
 /// Results of a refinement job.
@@ -146,6 +148,7 @@ impl<'a> BandAnalysis<'a> {
                     last: None,
                     before_last: None,
                     previous: [None; 2],
+                    unstable_points: 0,
                 })
             })
             .collect();
@@ -175,6 +178,7 @@ impl<'a> BandAnalysis<'a> {
                 track.previous = [track.previous[1], point];
             }
             let Some(point) = point else { continue };
+            track.unstable_points += u64::from(point.s.re > 0.0);
             if let Some(last) = track.last {
                 if (last.s.re > 0.0) != (point.s.re > 0.0) {
                     self.jobs.push(Job::Edge { series: index, a: last, b: point });
@@ -413,5 +417,6 @@ fn assemble(
         unstable,
         peak,
         peaks: interior,
+        unstable_fraction: track.unstable_points as f64 / speeds.max(1) as f64,
     }
 }

@@ -31,6 +31,7 @@ mod onedim;
 pub mod plan;
 mod spec;
 pub mod store;
+pub mod study;
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -39,10 +40,11 @@ pub use error::SweepError;
 pub use onedim::SearchFailure;
 pub use plan::{MapPlan, Plan, UnitId};
 pub use spec::{
-    HotSpotAxis, MAX_SWEEP_FILE_BYTES, PAPER_SWEEP, RatesSpec, SigmaRange, SpeedAxis, SpeedGrid,
-    SweepDefinition, SweepFile, load_sweep, paper_sweep, parse_sweep,
+    HotSpotAxis, MAX_SWEEP_FILE_BYTES, Overrides, PAPER_SWEEP, RatesSpec, Run, SigmaRange, SpeedAxis,
+    SpeedGrid, SweepDefinition, SweepFile, load_run, load_sweep, paper_sweep, parse_run, parse_sweep,
 };
 pub use store::Store;
+pub use study::{Axis, Study, StudySet};
 
 use crate::merge::{MapReport, RunContext};
 
@@ -131,5 +133,125 @@ pub fn run_sweep(
         let report = merge::merge_map(&plan, 0, &store, out, run)?;
         store.remove()?;
         Ok(report)
+    })
+}
+
+/// What a finished study wrote.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StudyReport {
+    /// study.json.
+    pub study: judder_results::StudyDoc,
+    /// Each set's summary and bands, by index.
+    pub sets: Vec<RunReport>,
+}
+
+/// Checks a study against the cell limit (`max_cells`, unless `force`).
+pub fn check_study_size(study: &Study, options: &RunOptions) -> Result<(), SweepError> {
+    let cells = study.cells();
+    if cells > options.max_cells && !options.force {
+        return Err(SweepError::TooManyCells { cells, limit: options.max_cells });
+    }
+    Ok(())
+}
+
+/// Runs a parameter study: every set's units on one rayon pool (checkpoints
+/// in `out_dir/.partial`, resumable per unit), then each set's files into
+/// `out_dir/sets/NNNN/` (exactly the files a plain sweep of that set writes,
+/// plus its standalone `sweep.json` and `params.json`), then study.json,
+/// study.csv (one row per set, hot-spot number and series) and worst.csv
+/// (each set's most dangerous band). The directory is locked for the run;
+/// `progress` gets the cells done over the whole study.
+pub fn run_study(
+    study: &Study,
+    options: &RunOptions,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<StudyReport, SweepError> {
+    use judder_results::{
+        AxisDoc, RunWriter, STUDY_CSV, STUDY_JSON, STUDY_RUN, STUDY_SCHEMA_VERSION, SetDoc, StudyDoc,
+        StudyRow, WORST_CSV, study_table, worst_band,
+    };
+
+    let started = Instant::now();
+    check_study_size(study, options)?;
+    let out = &options.out_dir;
+    let io = |path: &std::path::Path| {
+        let path = path.to_owned();
+        move |source| SweepError::Io(judder_io::IoError::Write { path, source })
+    };
+    std::fs::create_dir_all(out).map_err(io(out))?;
+    let _lock = judder_io::DirLock::acquire(out, &format!("judder sweep (study {})", study.name()))?;
+    let store = Store::in_dir(out);
+    remove_temporary_files(out)?;
+    remove_temporary_files(store.dir())?;
+    store.prepare(options.resume, options.restart)?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.threads)
+        .build()
+        .map_err(|e| SweepError::Threads(e.to_string()))?;
+    let threads = pool.current_num_threads();
+    let plan = Plan::of_maps(study.sets().iter().map(|s| s.def.clone()).collect());
+    pool.install(|| {
+        judder_results::begin_run(out, STUDY_RUN)?;
+        let units: Vec<UnitId> = plan.all_units().collect();
+        let executed = execute::execute(&plan, &units, &store, options.resume, progress)?;
+        let grid_s = started.elapsed().as_secs_f64();
+        let mut reports = Vec::with_capacity(study.sets().len());
+        for (map, set) in study.sets().iter().enumerate() {
+            let dir = out.join(Study::set_dir(set.index));
+            std::fs::create_dir_all(&dir).map_err(io(&dir))?;
+            let params = judder_results::to_json_text(&judder_io::ParamsDocument::full(set.def.params()));
+            let extra = [
+                ("sweep.json", set.sweep_file_text.clone().into_bytes()),
+                ("params.json", params.into_bytes()),
+            ];
+            let run = RunContext { started, grid_s, threads, resumed_units: executed.resumed_units };
+            reports.push(merge::merge_map_with(&plan, map, &store, &dir, run, &extra)?);
+        }
+        let fingerprints: String = plan.maps().iter().map(|m| m.fingerprint()).collect::<Vec<_>>().join("\n");
+        let doc = StudyDoc {
+            schema_version: STUDY_SCHEMA_VERSION,
+            program: format!("judder {}", env!("CARGO_PKG_VERSION")),
+            name: study.name().to_owned(),
+            file_sha256: study.file_sha256().to_owned(),
+            definition: serde_json::to_value(study.file()).expect("sweep files serialise"),
+            axes: study
+                .axes()
+                .iter()
+                .map(|a| AxisDoc {
+                    params: a.params.iter().map(|p| (*p).to_owned()).collect(),
+                    values: a.values.clone(),
+                })
+                .collect(),
+            sets: study
+                .sets()
+                .iter()
+                .zip(plan.maps())
+                .map(|(s, m)| SetDoc {
+                    index: s.index,
+                    dir: Study::set_dir(s.index),
+                    values: s.values.clone(),
+                    fingerprint: m.fingerprint().to_owned(),
+                })
+                .collect(),
+            cells: study.cells(),
+            fingerprint: judder_results::sha256_hex(fingerprints.as_bytes()),
+        };
+        let columns = doc.columns();
+        let mut rows = Vec::new();
+        let mut worst = Vec::new();
+        for (set, report) in doc.sets.iter().zip(&reports) {
+            let values = doc.column_values(set);
+            rows.extend(report.bands.bands.iter().map(|b| StudyRow::of_band(set.index, values.clone(), b)));
+            worst.extend(
+                worst_band(&report.bands.bands).map(|b| StudyRow::of_band(set.index, values.clone(), b)),
+            );
+        }
+        let mut writer = RunWriter::begin(out, STUDY_RUN)?;
+        writer.bytes(STUDY_CSV, &study_table(&columns, &rows, true))?;
+        writer.bytes(WORST_CSV, &study_table(&columns, &worst, false))?;
+        writer.json(STUDY_JSON, &doc)?;
+        writer.finish(&doc.fingerprint)?;
+        store.remove()?;
+        Ok(StudyReport { study: doc, sets: reports })
     })
 }

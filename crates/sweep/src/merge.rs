@@ -52,12 +52,30 @@ pub fn merge_map(
     out: &Path,
     run: RunContext,
 ) -> Result<MapReport, SweepError> {
+    merge_map_with(plan, map, store, out, run, &[])
+}
+
+/// As [`merge_map`], also writing (and recording in the manifest) the files
+/// `extra` (name, bytes), e.g. a study set's own sweep file.
+pub fn merge_map_with(
+    plan: &Plan,
+    map: usize,
+    store: &Store,
+    out: &Path,
+    run: RunContext,
+    extra: &[(&str, Vec<u8>)],
+) -> Result<MapReport, SweepError> {
     let m = &plan.maps()[map];
     let def = m.def();
     let units: Vec<UnitId> = (0..m.units()).map(|index| UnitId { map, index }).collect();
     let strips = def.hot_spots().len();
     let thermal = matches!(def.rates(), RatesSpec::Thermal { .. });
     begin_run(out, SWEEP_RUN)?;
+    let mut files = Vec::with_capacity(extra.len() + 4);
+    for (name, bytes) in extra {
+        judder_io::atomic_write(&out.join(name), bytes)?;
+        files.push(FileEntry::of_bytes(name, bytes));
+    }
     let mut roots_file = HashedFile::create(out, ROOTS_CSV)?;
     let mut rates_file = if thermal { Some(HashedFile::create(out, RATES_CSV)?) } else { None };
     roots_file.write(format!("{}\n", RootRow::header_line()).as_bytes())?;
@@ -100,7 +118,7 @@ pub fn merge_map(
     let bands_started = Instant::now();
     let (bands, band_stats) = analysis.finish();
     let bands_s = bands_started.elapsed().as_secs_f64();
-    let mut files = vec![roots_file.commit()?];
+    files.push(roots_file.commit()?);
     if let Some(file) = rates_file {
         files.push(file.commit()?);
     }

@@ -67,6 +67,9 @@ pub struct SweepFile {
     /// Search range of σ for every strip.
     #[serde(default, deserialize_with = "judder_io::strict::object")]
     pub region: SigmaRange,
+    /// Parameter axes: a study of one map per parameter set.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vary: Option<Vec<crate::study::AxisSpec>>,
 }
 
 fn default_name() -> String {
@@ -104,13 +107,13 @@ pub struct HotSpotAxis {
 
 /// Reads the keys of one JSON object, refusing repeated ones, and names
 /// unknown keys with the `known` list.
-struct KeyedObject<'a> {
-    what: &'a str,
-    known: &'a [&'a str],
+pub(crate) struct KeyedObject<'a> {
+    pub(crate) what: &'a str,
+    pub(crate) known: &'a [&'a str],
 }
 
 impl KeyedObject<'_> {
-    fn key<E: serde::de::Error>(&self, key: &str, seen: &mut Vec<String>) -> Result<(), E> {
+    pub(crate) fn key<E: serde::de::Error>(&self, key: &str, seen: &mut Vec<String>) -> Result<(), E> {
         if !self.known.contains(&key) {
             return Err(E::custom(format!(
                 "unknown key `{key}` in {} (known: {})",
@@ -351,13 +354,56 @@ impl SpeedGrid {
     }
 }
 
-/// Reads and resolves a sweep file.
-pub fn load_sweep(path: &Path) -> Result<SweepDefinition, SweepError> {
+/// What a sweep file asks for: one stability map, or a study of many.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Run {
+    /// A sweep file without parameter axes.
+    Sweep(Box<SweepDefinition>),
+    /// A sweep file with `vary`: one map per parameter set.
+    Study(Box<crate::Study>),
+}
+
+/// Changes to a sweep file's parameters from the command line: a parameter
+/// file that replaces the file's own (`--params`), then single parameters
+/// (`--set KEY=VALUE`; `rates.*` set fixed rates).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Overrides {
+    /// A parameter file (relative to the working directory) used instead of
+    /// the sweep file's `params` / `params_file`.
+    pub params_file: Option<PathBuf>,
+    /// Parameters set on top, in order.
+    pub settings: Vec<judder_io::Setting>,
+}
+
+/// Reads and resolves a sweep file, plain or with parameter axes.
+pub fn load_run(path: &Path, overrides: &Overrides) -> Result<Run, SweepError> {
+    let text = read_sweep_text(path)?;
+    let base = path.parent().unwrap_or(Path::new("."));
+    parse_run(&text, &path.display().to_string(), base, overrides)
+}
+
+/// Parses and resolves sweep-file text, plain or with parameter axes, with
+/// `overrides` applied; `origin` names it in errors and `base` is the
+/// directory `params_file` is relative to.
+pub fn parse_run(text: &str, origin: &str, base: &Path, overrides: &Overrides) -> Result<Run, SweepError> {
+    let (file, def, doc) = parse_file_with(text, origin, base, overrides)?;
+    if file.vary.is_none() {
+        return Ok(Run::Sweep(Box::new(def)));
+    }
+    crate::study::resolve_study(file, text, origin, def, doc).map(|study| Run::Study(Box::new(study)))
+}
+
+fn read_sweep_text(path: &Path) -> Result<String, SweepError> {
     let bytes = judder_io::read_capped(path, MAX_SWEEP_FILE_BYTES).map_err(|e| match e {
         judder_io::IoError::Read { path, source } => SweepError::Read { path, source },
         other => SweepError::Io(other),
     })?;
-    let text = String::from_utf8_lossy(&bytes);
+    Ok(String::from_utf8_lossy(&bytes).into_owned())
+}
+
+/// Reads and resolves a sweep file without parameter axes.
+pub fn load_sweep(path: &Path) -> Result<SweepDefinition, SweepError> {
+    let text = read_sweep_text(path)?;
     let base = path.parent().unwrap_or(Path::new("."));
     parse_sweep(&text, &path.display().to_string(), base)
 }
@@ -368,19 +414,61 @@ pub fn paper_sweep() -> SweepDefinition {
         .expect("the embedded paper sweep is valid")
 }
 
-/// Parses and resolves sweep-file text; `origin` names it in errors and
+/// SHA-256 of text, hex.
+pub(crate) fn sha256_hex(text: &str) -> String {
+    hex(&Sha256::digest(text.as_bytes()))
+}
+
+/// Parses and resolves sweep-file text without parameter axes (a file with
+/// `vary` is a study: [`parse_run`]); `origin` names it in errors and
 /// `base` is the directory `params_file` is relative to.
 pub fn parse_sweep(text: &str, origin: &str, base: &Path) -> Result<SweepDefinition, SweepError> {
+    let (file, def, _) = parse_file(text, origin, base)?;
+    if file.vary.is_some() {
+        return Err(SweepError::Invalid {
+            origin: origin.to_owned(),
+            message: "this file varies parameters (`vary`): it is a study, not a single sweep".into(),
+        });
+    }
+    Ok(def)
+}
+
+fn parse_file(
+    text: &str,
+    origin: &str,
+    base: &Path,
+) -> Result<(SweepFile, SweepDefinition, ParamsDocument), SweepError> {
+    parse_file_with(text, origin, base, &Overrides::default())
+}
+
+/// The sweep file (with `overrides` applied), its definition (ignoring
+/// `vary`) and its parameter document (inline, from its params_file, or
+/// empty).
+fn parse_file_with(
+    text: &str,
+    origin: &str,
+    base: &Path,
+    overrides: &Overrides,
+) -> Result<(SweepFile, SweepDefinition, ParamsDocument), SweepError> {
     let invalid = |message: String| SweepError::Invalid { origin: origin.to_owned(), message };
-    let file: SweepFile = judder_io::strict::from_object_str(text).map_err(|e| invalid(e.to_string()))?;
-    let params = match (&file.params, &file.params_file) {
+    let mut file: SweepFile = judder_io::strict::from_object_str(text).map_err(|e| invalid(e.to_string()))?;
+    apply_overrides(&mut file, base, overrides).map_err(|e| match e {
+        SweepError::Invalid { message, .. } => invalid(message),
+        other => other,
+    })?;
+    let doc = match (&file.params, &file.params_file) {
         (Some(_), Some(_)) => return Err(invalid("give either `params` or `params_file`, not both".into())),
-        (Some(doc), None) => doc
-            .resolve()
-            .map_err(|source| judder_io::IoError::Param { origin: format!("{origin}: params"), source })?,
-        (None, Some(rel)) => judder_io::load_params(&base.join(rel))?,
-        (None, None) => Params::paper(),
+        (Some(doc), None) => doc.clone(),
+        (None, Some(rel)) => judder_io::load_document(&base.join(rel))?,
+        (None, None) => ParamsDocument::default(),
     };
+    let params = doc.resolve().map_err(|source| judder_io::IoError::Param {
+        origin: match &file.params_file {
+            Some(rel) => base.join(rel).display().to_string(),
+            None => format!("{origin}: params"),
+        },
+        source,
+    })?;
     if file.name.is_empty()
         || file.name.contains(['/', '\\'])
         || file.name == "."
@@ -430,7 +518,7 @@ pub fn parse_sweep(text: &str, origin: &str, base: &Path) -> Result<SweepDefinit
             r.sigma_min, r.sigma_max
         )));
     }
-    Ok(SweepDefinition {
+    let def = SweepDefinition {
         name: file.name.clone(),
         file_sha256: hex(&Sha256::digest(text.as_bytes())),
         params,
@@ -438,8 +526,47 @@ pub fn parse_sweep(text: &str, origin: &str, base: &Path) -> Result<SweepDefinit
         hot_spots,
         rates: file.rates,
         sigma_range: (r.sigma_min, r.sigma_max),
-        file,
-    })
+        file: file.clone(),
+    };
+    Ok((file, def, doc))
+}
+
+/// Applies command-line overrides to a parsed sweep file: the parameter
+/// file first (inline, so the file records what ran), then each setting.
+fn apply_overrides(file: &mut SweepFile, base: &Path, overrides: &Overrides) -> Result<(), SweepError> {
+    if overrides.params_file.is_none() && overrides.settings.is_empty() {
+        return Ok(());
+    }
+    let mut doc = match (&overrides.params_file, &file.params, &file.params_file) {
+        (Some(path), _, _) => judder_io::load_document(path)?,
+        (None, Some(doc), _) => doc.clone(),
+        (None, None, Some(rel)) => judder_io::load_document(&base.join(rel))?,
+        (None, None, None) => ParamsDocument::default(),
+    };
+    for setting in &overrides.settings {
+        let key = setting.key;
+        if key.group() == judder_model::Group::Rates {
+            let RatesSpec::Fixed { mut alpha, mut beta } = file.rates else {
+                return Err(SweepError::Invalid {
+                    origin: String::new(),
+                    message: format!(
+                        "--set {}: the sweep takes α, β from the thermal model; set thermal.* instead",
+                        key.info().key
+                    ),
+                });
+            };
+            let mut rates = ThermalRates { alpha, beta };
+            key.set_rate(&mut rates, setting.value)
+                .map_err(|e| SweepError::Invalid { origin: String::new(), message: format!("--set: {e}") })?;
+            (alpha, beta) = (rates.alpha, rates.beta);
+            file.rates = RatesSpec::Fixed { alpha, beta };
+        } else {
+            doc.set(key, setting.value);
+        }
+    }
+    file.params = Some(doc);
+    file.params_file = None;
+    Ok(())
 }
 
 /// Rounds a grid speed to 1e-9 Hz so that `from + i·step` prints as the user

@@ -153,12 +153,14 @@ impl SweepFixture {
                 } else {
                     peak_at(speeds[best])
                 };
+                let unstable_points = values.iter().filter(|&&v| v > 0.0).count();
                 bands.push(Band {
                     hot_spots: n,
                     branch: branch.name().into(),
                     unstable,
                     peak: Some(peak),
                     peaks,
+                    unstable_fraction: unstable_points as f64 / speeds.len() as f64,
                 });
             }
         }

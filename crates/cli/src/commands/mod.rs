@@ -12,11 +12,13 @@ pub mod thermal;
 
 use std::path::PathBuf;
 
-use judder_model::Params;
+use judder_io::{ParamsDocument, Setting};
+use judder_model::{Group, Params, ThermalRates};
 
 use crate::failure::{Failure, InputContext};
 
-/// `--params FILE`, shared by every command that needs a parameter set.
+/// `--params FILE` and `--set KEY=VALUE`, shared by every command that
+/// needs a parameter set.
 #[derive(Debug, Clone, clap::Args)]
 pub struct ParamsArg {
     /// Parameter file (JSON, keys as in docs/model.md §3, e.g.
@@ -24,14 +26,70 @@ pub struct ParamsArg {
     /// the paper's values. Default: the paper's Tables 1 and 2.
     #[arg(long, value_name = "FILE")]
     pub params: Option<PathBuf>,
+    /// Change one parameter, SI units, on top of --params (repeatable):
+    /// mechanical.ki=8e6, thermal.mu=0.4, rates.alpha=1.00001 (where the
+    /// command uses α, β). `judder params` lists every key.
+    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_setting)]
+    pub set: Vec<Setting>,
+}
+
+fn parse_setting(text: &str) -> Result<Setting, String> {
+    judder_io::parse_setting(text).map_err(|e| match e {
+        judder_io::IoError::Setting { message, .. } => message,
+        other => other.to_string(),
+    })
 }
 
 impl ParamsArg {
+    /// The parameter document: the file's keys (or none), then the
+    /// mechanical and thermal settings. Rate settings are left to
+    /// [`Self::rates`].
+    pub fn document(&self) -> Result<ParamsDocument, Failure> {
+        let mut doc = match &self.params {
+            Some(path) => judder_io::load_document(path).input()?,
+            None => ParamsDocument::default(),
+        };
+        for setting in self.set.iter().filter(|s| s.key.group() != Group::Rates) {
+            doc.set(setting.key, setting.value);
+        }
+        Ok(doc)
+    }
+
     /// The resolved, validated parameters.
     pub fn load(&self) -> Result<Params, Failure> {
-        match &self.params {
-            Some(path) => judder_io::load_params(path).input(),
-            None => Ok(Params::paper()),
+        let origin = self.params.as_ref().map_or("--set".to_owned(), |p| p.display().to_string());
+        self.document()?.resolve().map_err(|source| judder_io::IoError::Param { origin, source }).input()
+    }
+
+    /// The thermal rates: `alpha`, `beta` (from the command's flags) with
+    /// any `--set rates.alpha` / `rates.beta` applied; a rate given both ways
+    /// is refused.
+    pub fn rates(&self, alpha: Option<f64>, beta: Option<f64>) -> Result<ThermalRates, Failure> {
+        let mut rates = ThermalRates { alpha: alpha.unwrap_or(1.0), beta: beta.unwrap_or(1.0) };
+        for setting in self.set.iter().filter(|s| s.key.group() == Group::Rates) {
+            let flag = match setting.key {
+                judder_model::ParamKey::Alpha => alpha.map(|_| "--alpha"),
+                _ => beta.map(|_| "--beta"),
+            };
+            if let Some(flag) = flag {
+                return Err(anyhow::anyhow!("give {flag} or --set {}, not both", setting.key.info().key))
+                    .input();
+            }
+            setting.key.set_rate(&mut rates, setting.value).input()?;
+        }
+        rates.validate().input()?;
+        Ok(rates)
+    }
+
+    /// Refuses `--set rates.*` for a command that does not use α, β.
+    pub fn without_rates(&self, command: &str) -> Result<(), Failure> {
+        match self.set.iter().find(|s| s.key.group() == Group::Rates) {
+            Some(s) => Err(anyhow::anyhow!(
+                "--set {}: judder {command} does not use the thermal rates α, β",
+                s.key.info().key
+            ))
+            .input(),
+            None => Ok(()),
         }
     }
 }

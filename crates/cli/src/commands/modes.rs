@@ -37,6 +37,7 @@ struct ShapeJson {
 }
 
 pub fn run(args: &Args) -> Result<(), Failure> {
+    args.params.without_rates("modes")?;
     let params = args.params.load()?;
     let modes = natural_modes(&params.mechanical);
     if args.json {

@@ -18,6 +18,7 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<(), Failure> {
+    args.params.without_rates("params")?;
     let params = args.params.load()?;
     if args.json {
         return print_json(&ParamsDocument::full(&params));

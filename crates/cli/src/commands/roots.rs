@@ -3,7 +3,6 @@
 use judder_det::{
     CharacteristicMatrix, DEFAULT_SIGMA_RANGE, DetError, Phasor, RootOptions, StripSolution, solve_strip,
 };
-use judder_model::ThermalRates;
 use serde::Serialize;
 
 use super::{ParamsArg, print_json};
@@ -31,12 +30,14 @@ pub struct Args {
     /// Largest σ searched.
     #[arg(long, value_name = "B", default_value_t = DEFAULT_SIGMA_RANGE.1, allow_negative_numbers = true)]
     sigma_max: f64,
-    /// Expansion rate α of Eq. (9), dimensionless (the paper's Fig. 6 uses 1).
-    #[arg(long, value_name = "X", default_value_t = 1.0, allow_negative_numbers = true)]
-    alpha: f64,
-    /// Shrinkage rate β of Eq. (9), dimensionless (the paper's Fig. 6 uses 1).
-    #[arg(long, value_name = "Y", default_value_t = 1.0, allow_negative_numbers = true)]
-    beta: f64,
+    /// Expansion rate α of Eq. (9), dimensionless (the paper's Fig. 6 uses 1). Default 1
+    /// (also `--set rates.alpha=X`).
+    #[arg(long, value_name = "X", allow_negative_numbers = true)]
+    alpha: Option<f64>,
+    /// Shrinkage rate β of Eq. (9), dimensionless (the paper's Fig. 6 uses 1). Default 1 (also
+    /// `--set rates.beta=Y`).
+    #[arg(long, value_name = "Y", allow_negative_numbers = true)]
+    beta: Option<f64>,
     #[command(flatten)]
     params: ParamsArg,
     /// Print JSON instead of tables.
@@ -157,7 +158,7 @@ pub fn hot_spots(n: i64) -> Result<u32, Failure> {
 pub fn run(args: &Args) -> Result<(), Failure> {
     let params = args.params.load()?;
     let n = hot_spots(args.hot_spots)?;
-    let rates = ThermalRates { alpha: args.alpha, beta: args.beta };
+    let rates = args.params.rates(args.alpha, args.beta)?;
     let matrix = CharacteristicMatrix::new(&params.mechanical, args.speed_hz, rates).input()?;
     let strip =
         solve_strip(&matrix, n, (args.sigma_min, args.sigma_max), &[], &RootOptions::default()).input()?;

@@ -5,7 +5,7 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use judder_model::{Params, ThermalRates};
+use judder_model::Params;
 use judder_results::{
     AgreementDoc, GrowthFitDoc, HOTSPOTS_CSV, HotSpotMapDoc, HotSpotRow, LinearDoc, PROFILE_CSV, ProfileRow,
     RunWriter, SIMULATION_JSON, SIMULATION_RUN, SIMULATION_SCHEMA_VERSION, SPECTRUM_CSV, SimulationDoc,
@@ -57,12 +57,14 @@ pub struct Args {
     /// mode (2219 at 41.39 Hz for the paper's parameters).
     #[arg(long, value_name = "M", allow_negative_numbers = true)]
     steps_per_rev: Option<i64>,
-    /// Expansion rate α of Eq. (9), dimensionless (the paper uses 1).
-    #[arg(long, value_name = "X", default_value_t = 1.0, allow_negative_numbers = true)]
-    alpha: f64,
-    /// Shrinkage rate β of Eq. (9), dimensionless (the paper uses 1).
-    #[arg(long, value_name = "Y", default_value_t = 1.0, allow_negative_numbers = true)]
-    beta: f64,
+    /// Expansion rate α of Eq. (9), dimensionless (the paper uses 1). Default 1
+    /// (also `--set rates.alpha=X`).
+    #[arg(long, value_name = "X", allow_negative_numbers = true)]
+    alpha: Option<f64>,
+    /// Shrinkage rate β of Eq. (9), dimensionless (the paper uses 1). Default 1 (also
+    /// `--set rates.beta=Y`).
+    #[arg(long, value_name = "Y", allow_negative_numbers = true)]
+    beta: Option<f64>,
     /// Initial displacement of the inner caliper block x1(0), m (everything
     /// else starts at 0, with zero expansion history).
     #[arg(long, value_name = "M", default_value_t = DEFAULT_INITIAL_X1_M, allow_negative_numbers = true)]
@@ -140,7 +142,7 @@ fn config(args: &Args) -> Result<SimConfig, Failure> {
     };
     let mut config = SimConfig::new(args.speed_hz, args.duration);
     config.steps_per_rev = steps_per_rev;
-    config.rates = ThermalRates { alpha: args.alpha, beta: args.beta };
+    config.rates = args.params.rates(args.alpha, args.beta)?;
     config.initial = InitialState { x: [args.initial_x1, 0.0, 0.0], ..InitialState::default() };
     Ok(config)
 }

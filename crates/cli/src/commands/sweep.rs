@@ -1,28 +1,40 @@
 //! `judder sweep`: the stability map of a sweep file.
 
 use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use judder_sweep::{
-    DEFAULT_MAX_CELLS, RunOptions, SweepDefinition, SweepError, load_sweep, paper_sweep, run_sweep,
+    DEFAULT_MAX_CELLS, Overrides, PAPER_SWEEP, Run, RunOptions, Study, SweepDefinition, SweepError, load_run,
+    parse_run, run_study, run_sweep,
 };
 
+use super::ParamsArg;
 use super::bands::print_bands;
-use crate::failure::{Failure, InputContext};
+use crate::failure::Failure;
 
-/// Stability map over rotation speed × hot-spot number (the paper's Fig. 6).
+/// Stability map over rotation speed × hot-spot number (the paper's Fig. 6),
+/// or a parameter study of many.
 ///
 /// Solves every cell of the grid (each strip N − ½ ≤ Im s < N + ½ at each
 /// speed) with a certified argument-principle count, continuing the thermal
 /// roots along speed, then finds the unstable speed bands, their critical
-/// speeds and the growth peaks of every (N, branch). Writes into the output
+/// speeds and the growth peaks of every (N, series). Writes into the output
 /// directory:
 ///   roots.csv     speed_hz,hot_spots,branch,sigma,im,growth_per_s,frequency_hz,certified
-///   bands.json    unstable intervals (critical speeds), peaks per (N, branch)
+///                 (every root of the σ region; branch anti-phase, in-phase,
+///                 unlabelled or mechanical)
+///   bands.json    per N: anti-phase, in-phase and rightmost (the verdict):
+///                 unstable intervals (critical speeds), peaks
 ///   summary.json  parameters, sweep, counts, wall time, threads
 ///   rates.csv     α, β per speed (thermal-rates mode only)
-/// Every file is written atomically; an interrupted sweep continues with
+///   manifest.json every file's length and SHA-256 (written last)
+/// A sweep file with parameter axes ("vary") is a study: one map per
+/// parameter set in DIR/sets/NNNN/ (the files above plus sweep.json and
+/// params.json), and DIR/study.json, DIR/study.csv (one row per set,
+/// hot-spot number and series), DIR/worst.csv (each set's most dangerous
+/// band).
+/// Every file is written atomically; an interrupted run continues with
 /// --resume. The files are byte-identical for any --threads (summary.json
 /// differs only in its "run" object: wall time, threads, resumed units).
 #[derive(Debug, clap::Args)]
@@ -36,6 +48,8 @@ pub struct Args {
     /// Output directory. Default: results/<name of the sweep>.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
+    #[command(flatten)]
+    params: ParamsArg,
     /// Worker threads. Default: one per core.
     #[arg(long, value_name = "N", default_value_t = 0, hide_default_value = true)]
     threads: usize,
@@ -46,16 +60,17 @@ pub struct Args {
     /// start over (without --resume or --restart such a directory is refused).
     #[arg(long)]
     restart: bool,
-    /// Refuse grids of more cells than this (speeds × hot-spot numbers).
+    /// Refuse grids of more cells than this (speeds × hot-spot numbers, over
+    /// every set of a study).
     #[arg(long, value_name = "CELLS", default_value_t = DEFAULT_MAX_CELLS)]
     max_cells: u64,
-    /// Run a grid above --max-cells anyway (the memory check still applies).
+    /// Run a grid above --max-cells anyway.
     #[arg(long)]
     force: bool,
     /// No progress bar and no table at the end.
     #[arg(long)]
     quiet: bool,
-    /// Print the summary as JSON on stdout when done.
+    /// Print the summary (a study: study.json) as JSON on stdout when done.
     #[arg(long)]
     json: bool,
     /// Draw every chart into DIR/charts/ when done (as `judder plot DIR`).
@@ -64,11 +79,17 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<(), Failure> {
-    let def: SweepDefinition = match &args.file {
-        Some(path) => load_sweep(path).input()?,
-        None => paper_sweep(),
+    let overrides = Overrides { params_file: args.params.params.clone(), settings: args.params.set.clone() };
+    let run = match &args.file {
+        Some(path) => load_run(path, &overrides),
+        None => parse_run(PAPER_SWEEP, "built-in paper-fig6.json", Path::new("."), &overrides),
+    }
+    .map_err(sweep_failure)?;
+    let name = match &run {
+        Run::Sweep(def) => def.name().to_owned(),
+        Run::Study(study) => study.name().to_owned(),
     };
-    let out_dir = args.out.clone().unwrap_or_else(|| PathBuf::from("results").join(def.name()));
+    let out_dir = args.out.clone().unwrap_or_else(|| PathBuf::from("results").join(&name));
     let options = RunOptions {
         out_dir: out_dir.clone(),
         resume: args.resume,
@@ -77,13 +98,17 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         max_cells: args.max_cells,
         force: args.force,
     };
-    judder_sweep::check_size(&def, &options).map_err(sweep_failure)?;
-    std::fs::create_dir_all(&out_dir)
-        .map_err(|e| anyhow::anyhow!("cannot create output directory {}: {e}", out_dir.display()))
-        .input()?;
+    match run {
+        Run::Sweep(def) => sweep(args, &def, &options),
+        Run::Study(study) => study_run(args, &study, &options),
+    }
+}
 
-    let bar = ProgressBar::new(def.cells());
-    if args.quiet || !std::io::stderr().is_terminal() {
+/// A progress bar over `cells`, hidden when stderr is not a terminal or
+/// with --quiet.
+fn progress_bar(cells: u64, name: &str, quiet: bool) -> ProgressBar {
+    let bar = ProgressBar::new(cells);
+    if quiet || !std::io::stderr().is_terminal() {
         bar.set_draw_target(ProgressDrawTarget::hidden());
     } else {
         bar.set_style(
@@ -93,12 +118,19 @@ pub fn run(args: &Args) -> Result<(), Failure> {
             .expect("valid template")
             .progress_chars("=> "),
         );
-        bar.set_message(def.name().to_owned());
+        bar.set_message(name.to_owned());
     }
-    let report = run_sweep(&def, &options, &|cells| bar.set_position(cells)).map_err(sweep_failure)?;
+    bar
+}
+
+fn sweep(args: &Args, def: &SweepDefinition, options: &RunOptions) -> Result<(), Failure> {
+    judder_sweep::check_size(def, options).map_err(sweep_failure)?;
+    let out_dir = &options.out_dir;
+    let bar = progress_bar(def.cells(), def.name(), args.quiet);
+    let report = run_sweep(def, options, &|cells| bar.set_position(cells)).map_err(sweep_failure)?;
     bar.finish_and_clear();
     if args.plot {
-        super::plot::after_sweep(&out_dir, !args.quiet && !args.json)?;
+        super::plot::after_sweep(out_dir, !args.quiet && !args.json)?;
     }
 
     if args.json {
@@ -120,8 +152,16 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         if s.run.threads == 1 { "" } else { "s" },
         1e6 * s.run.wall_time_s * s.run.threads as f64 / c.work.cells.max(1) as f64,
     );
+    print_counts(c);
+    println!("wrote {}/{{roots.csv,bands.json,summary.json}}\n", out_dir.display());
+    print_bands(&report.bands, Some(10));
+    Ok(())
+}
+
+/// The certification and label counts of a run, and warnings.
+fn print_counts(c: &judder_results::Counts) {
     println!(
-        "certified: {} of {} cells; {} thermal roots written; {} missing from the σ region; {} branch discontinuities",
+        "certified: {} of {} cells; {} roots written; {} thermal roots missing from the σ region; {} branch discontinuities",
         c.work.cells - c.work.uncertified_cells,
         c.work.cells,
         c.roots,
@@ -140,12 +180,53 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     }
     if c.work.unstable_mechanical_cells > 0 {
         println!(
-            "warning: {} cells have an unstable mechanical root (not in roots.csv)",
+            "note: {} cells have an unstable mechanical root (strong coupling); the rightmost bands include them",
             c.work.unstable_mechanical_cells
         );
     }
-    println!("wrote {}/{{roots.csv,bands.json,summary.json}}\n", out_dir.display());
-    print_bands(&report.bands, Some(10));
+    if c.work.unlabelled_roots > 0 {
+        println!(
+            "note: {} roots could not be labelled (branch unlabelled in roots.csv)",
+            c.work.unlabelled_roots
+        );
+    }
+}
+
+fn study_run(args: &Args, study: &Study, options: &RunOptions) -> Result<(), Failure> {
+    judder_sweep::check_study_size(study, options).map_err(sweep_failure)?;
+    let bar = progress_bar(study.cells(), study.name(), args.quiet);
+    let started = std::time::Instant::now();
+    let report = run_study(study, options, &|cells| bar.set_position(cells)).map_err(sweep_failure)?;
+    bar.finish_and_clear();
+    if args.json {
+        return super::print_json(&report.study);
+    }
+    if args.quiet {
+        return Ok(());
+    }
+    let first = &study.sets()[0].def;
+    println!(
+        "{}: {} parameter sets × {} speeds × {} hot-spot numbers = {} cells in {:.2} s",
+        study.name(),
+        study.sets().len(),
+        first.speeds().len(),
+        first.hot_spots().len(),
+        study.cells(),
+        started.elapsed().as_secs_f64()
+    );
+    let mut counts = judder_results::Counts::default();
+    for set in &report.sets {
+        let c = &set.summary.counts;
+        counts.roots += c.roots;
+        counts.work.add(&c.work);
+        counts.bands.add(&c.bands);
+    }
+    print_counts(&counts);
+    println!(
+        "wrote {dir}/{{study.json,study.csv,worst.csv}} and {dir}/sets/NNNN/\n",
+        dir = options.out_dir.display()
+    );
+    super::bands::print_study_worst(&options.out_dir).map_err(Failure::Runtime)?;
     Ok(())
 }
 

@@ -82,6 +82,7 @@ struct FinalJson {
 }
 
 pub fn run(args: &Args) -> Result<(), Failure> {
+    args.params.without_rates("thermal")?;
     let params = args.params.load()?;
     let run = match (args.speed_hz, args.omega) {
         (Some(f), _) => ThermalRun::at_speed_hz(f, args.duration).input()?,
