@@ -17,8 +17,11 @@ fn thermal_json_contract() {
     let v: serde_json::Value = serde_json::from_str(&text).unwrap();
     // The keys, in the documented order.
     let order = [
+        "schema_version",
+        "params",
         "omega_rad_s",
         "speed_hz",
+        "duration_s",
         "q_in_w_m2",
         "h_w_m2k",
         "loss_ratio",
@@ -37,7 +40,9 @@ fn thermal_json_contract() {
     let positions: Vec<usize> =
         order.iter().map(|k| text.find(&format!("\"{k}\":")).unwrap_or_else(|| panic!("{k}"))).collect();
     assert!(positions.windows(2).all(|w| w[0] < w[1]), "{text}");
-    assert_eq!(v.as_object().unwrap().len(), 12);
+    assert_eq!(v.as_object().unwrap().len(), 15);
+    assert_eq!(v["schema_version"], 1);
+    assert_eq!(v["params"]["thermal"]["mu"], 0.3);
     assert_eq!(v["final"].as_object().unwrap().len(), 4);
     assert_eq!(v["omega_rad_s"], 251.0);
     assert!((number(&v, "speed_hz") - 251.0 / (2.0 * PI)).abs() < 1e-12);
@@ -105,7 +110,11 @@ fn out_writes_both_files() {
     let mut files: Vec<String> =
         std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
     files.sort();
-    assert_eq!(files, [".lock", "manifest.json", "revolutions.csv", "thermal.csv"], "no temporaries");
+    assert_eq!(
+        files,
+        [".lock", "manifest.json", "revolutions.csv", "thermal.csv", "thermal.json"],
+        "no temporaries"
+    );
 }
 
 #[test]
@@ -121,10 +130,9 @@ fn bad_input_exits_2_with_one_line() {
     assert_input_error(&["thermal", "--omega", "251", "--refine", "-1"], "invalid value");
     assert_input_error(&["thermal", "--omega", "251", "--steps-per-rev", "20"], "multiple of 6");
     assert_input_error(&["thermal", "--omega", "251", "--steps-per-rev", "18"], "smallest valid M is 24");
-    assert_input_error(
-        &["thermal", "--omega", "251", "--duration", "0.01", "--json"],
-        "no complete revolution",
-    );
+    // Shorter than a revolution: no α, β (null), not an error.
+    let short = common::json(&["thermal", "--omega", "251", "--duration", "0.01", "--json"]);
+    assert!(short["alpha"].is_null() && short["beta"].is_null(), "{short}");
     let dir = tempfile::tempdir().unwrap();
     let write = |name: &str, text: &str| {
         let p = dir.path().join(name);

@@ -17,7 +17,8 @@ pub use atomic::{
 pub use error::IoError;
 pub use lock::{DirLock, LOCK_FILE};
 pub use params_file::{
-    MAX_PARAMS_BYTES, ParamsDocument, document_from_json, load_document, load_params, params_from_json,
+    MAX_PARAMS_BYTES, ParamsDocument, VehicleSection, document_from_json, load_document, load_params,
+    params_from_json,
 };
 pub use read::{LineCapped, MAX_LINE_BYTES, read_capped, read_text_capped};
 pub use setting::{Setting, parse_setting};

@@ -39,10 +39,7 @@ impl DirLock {
         match file.try_lock() {
             Ok(()) => {}
             Err(TryLockError::WouldBlock) => {
-                let mut text = String::new();
-                let _ = file.read_to_string(&mut text);
-                let holder = text.lines().next().unwrap_or("another process").trim().to_owned();
-                return Err(IoError::Locked { dir: dir.to_owned(), holder });
+                return Err(IoError::Locked { dir: dir.to_owned(), holder: read_holder(&mut file) });
             }
             Err(TryLockError::Error(source)) => return Err(write_error(source)),
         }
@@ -60,6 +57,24 @@ impl DirLock {
     pub fn path(&self) -> &Path {
         &self.path
     }
+}
+
+/// The holder recorded in a lock file held by another process. The holder
+/// writes its record right after taking the lock; a contender that comes in
+/// between waits for it (up to half a second) rather than report nobody.
+fn read_holder(file: &mut File) -> String {
+    for _ in 0..50 {
+        let mut text = String::new();
+        if file.rewind().is_ok()
+            && file.read_to_string(&mut text).is_ok()
+            && text.ends_with('\n')
+            && let Some(line) = text.lines().next()
+        {
+            return line.trim().to_owned();
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    "another process".to_owned()
 }
 
 #[cfg(test)]

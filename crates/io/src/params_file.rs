@@ -10,7 +10,7 @@
 use std::fmt;
 use std::path::Path;
 
-use judder_model::{DIFFUSIVITY, Group, ParamError, ParamKey, Params};
+use judder_model::{DIFFUSIVITY, Group, ParamError, ParamKey, Params, Vehicle};
 use serde::de::{self, DeserializeSeed, MapAccess, Visitor};
 use serde::ser::SerializeMap;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
@@ -29,6 +29,8 @@ pub struct ParamsDocument {
     /// Diffusivity κ, m²/s: derived from λ/(ρc); when given it must agree
     /// within 1 % (Table 1 lists 6.30e-6 for 6.29e-6).
     kappa: Option<f64>,
+    /// The vehicle (section `vehicle`: `rolling_radius_m`), for road speeds.
+    vehicle: Option<Vehicle>,
 }
 
 impl ParamsDocument {
@@ -58,6 +60,17 @@ impl ParamsDocument {
         self.kappa
     }
 
+    /// The vehicle, if the document gives one (validated by [`Self::resolve`]).
+    pub fn vehicle(&self) -> Option<Vehicle> {
+        self.vehicle
+    }
+
+    /// The same document with `vehicle`.
+    pub fn with_vehicle(mut self, vehicle: Option<Vehicle>) -> Self {
+        self.vehicle = vehicle;
+        self
+    }
+
     /// The paper's parameters with this document's keys applied, validated.
     pub fn resolve(&self) -> Result<Params, ParamError> {
         let mut params = Params::paper();
@@ -65,6 +78,9 @@ impl ParamsDocument {
             key.set_param(&mut params, value)?;
         }
         params.validate()?;
+        if let Some(vehicle) = self.vehicle {
+            vehicle.validate()?;
+        }
         if let Some(given) = self.kappa {
             let derived = params.thermal.diffusivity();
             if !given.is_finite() || (given - derived).abs() > 0.01 * derived {
@@ -77,7 +93,7 @@ impl ParamsDocument {
     /// Every key of `params`, with the derived κ, for output files.
     pub fn full(params: &Params) -> Self {
         let values = ParamKey::ALL.iter().filter_map(|&k| k.of_params(params).map(|v| (k, v))).collect();
-        Self { values, kappa: Some(params.thermal.diffusivity()) }
+        Self { values, kappa: Some(params.thermal.diffusivity()), vehicle: None }
     }
 }
 
@@ -108,9 +124,12 @@ impl Serialize for Section<'_> {
 
 impl Serialize for ParamsDocument {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let mut map = s.serialize_map(Some(2))?;
+        let mut map = s.serialize_map(None)?;
         for group in [Group::Mechanical, Group::Thermal] {
             map.serialize_entry(group.name(), &Section { doc: self, group })?;
+        }
+        if let Some(vehicle) = self.vehicle {
+            map.serialize_entry(VEHICLE_SECTION, &VehicleSection(vehicle))?;
         }
         map.end()
     }
@@ -119,6 +138,50 @@ impl Serialize for ParamsDocument {
 impl<'de> Deserialize<'de> for ParamsDocument {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         d.deserialize_map(DocumentVisitor)
+    }
+}
+
+/// Name of the vehicle section of a parameter file.
+const VEHICLE_SECTION: &str = "vehicle";
+
+/// The vehicle section: `{"rolling_radius_m": 0.31}`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VehicleSection(pub Vehicle);
+
+impl Serialize for VehicleSection {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut map = s.serialize_map(Some(1))?;
+        map.serialize_entry("rolling_radius_m", &self.0.rolling_radius_m)?;
+        map.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for VehicleSection {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = VehicleSection;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a vehicle {\"rolling_radius_m\": 0.31}")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<VehicleSection, A::Error> {
+                let mut radius = None;
+                while let Some(key) = map.next_key::<String>()? {
+                    if key != "rolling_radius_m" {
+                        return Err(de::Error::custom(format!(
+                            "unknown key `{key}` in `vehicle` (known: rolling_radius_m)"
+                        )));
+                    }
+                    if radius.replace(map.next_value::<f64>()?).is_some() {
+                        return Err(de::Error::custom("key `vehicle.rolling_radius_m` is given twice"));
+                    }
+                }
+                let rolling_radius_m =
+                    radius.ok_or_else(|| de::Error::custom("`vehicle` needs rolling_radius_m"))?;
+                Ok(VehicleSection(Vehicle { rolling_radius_m }))
+            }
+        }
+        d.deserialize_map(V)
     }
 }
 
@@ -138,9 +201,16 @@ impl<'de> Visitor<'de> for DocumentVisitor {
             let group = match name.as_str() {
                 "mechanical" => Group::Mechanical,
                 "thermal" => Group::Thermal,
+                VEHICLE_SECTION => {
+                    if doc.vehicle.is_some() {
+                        return Err(de::Error::custom("section `vehicle` is given twice"));
+                    }
+                    doc.vehicle = Some(map.next_value::<VehicleSection>()?.0);
+                    continue;
+                }
                 other => {
                     return Err(de::Error::custom(format!(
-                        "unknown section `{other}` (a parameter file has `mechanical` and `thermal`)"
+                        "unknown section `{other}` (a parameter file has `mechanical`, `thermal` and `vehicle`)"
                     )));
                 }
             };
@@ -294,6 +364,21 @@ mod tests {
         assert!(matches!(err, IoError::Param { .. }));
         assert!(err.to_string().contains("mechanical.m1"), "{err}");
         assert!(params_from_json(r#"{"thermal": {"n_elements": 10.5}}"#, "p").is_err());
+    }
+
+    #[test]
+    fn a_vehicle_section_gives_road_speeds() {
+        let doc = document_from_json(r#"{"vehicle": {"rolling_radius_m": 0.31}}"#, "p").unwrap();
+        let vehicle = doc.vehicle().unwrap();
+        assert!((vehicle.kmh(41.39) - 290.2).abs() < 0.1, "{}", vehicle.kmh(41.39));
+        assert!((vehicle.hz(vehicle.kmh(41.39)) - 41.39).abs() < 1e-12);
+        assert!(doc.resolve().is_ok());
+        let text = serde_json::to_string(&doc).unwrap();
+        assert!(text.contains(r#""vehicle":{"rolling_radius_m":0.31}"#), "{text}");
+        assert!(
+            document_from_json(r#"{"vehicle": {"rolling_radius_m": 9}}"#, "p").unwrap().resolve().is_err()
+        );
+        assert!(document_from_json(r#"{"vehicle": {"radius": 0.3}}"#, "p").is_err());
     }
 
     #[test]

@@ -15,5 +15,5 @@ mod registry;
 pub use branch::Branch;
 pub use error::ParamError;
 pub use modal::{NaturalMode, natural_modes};
-pub use params::{MechanicalParams, Params, ThermalParams, ThermalRates};
+pub use params::{MechanicalParams, Params, ThermalParams, ThermalRates, Vehicle};
 pub use registry::{DIFFUSIVITY, Group, PLAUSIBLE_FACTOR, ParamInfo, ParamKey, Rule, UnknownKey};

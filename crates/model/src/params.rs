@@ -172,6 +172,44 @@ impl ThermalRates {
     }
 }
 
+/// The vehicle a disc turns in, for showing rotation speeds as road speeds.
+/// Not part of the model: only a unit conversion.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Vehicle {
+    /// Rolling radius of the tyre, m (0.05 to 2).
+    pub rolling_radius_m: f64,
+}
+
+impl Vehicle {
+    /// Plausible rolling radii, m: a scooter's to a truck's.
+    pub const RADIUS_RANGE_M: (f64, f64) = (0.05, 2.0);
+
+    /// Checks the rolling radius.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let (lo, hi) = Self::RADIUS_RANGE_M;
+        if self.rolling_radius_m.is_finite() && (lo..=hi).contains(&self.rolling_radius_m) {
+            Ok(())
+        } else {
+            Err(ParamError::Rule {
+                name: "vehicle.rolling_radius_m",
+                what: "rolling radius of the tyre",
+                rule: format!("from {lo} to {hi} m"),
+                value: self.rolling_radius_m,
+            })
+        }
+    }
+
+    /// Road speed of a wheel turning at `speed_hz`, km/h.
+    pub fn kmh(&self, speed_hz: f64) -> f64 {
+        speed_hz * std::f64::consts::TAU * self.rolling_radius_m * 3.6
+    }
+
+    /// Rotation speed of the wheel at road speed `kmh`, Hz.
+    pub fn hz(&self, kmh: f64) -> f64 {
+        kmh / (3.6 * std::f64::consts::TAU * self.rolling_radius_m)
+    }
+}
+
 /// The whole parameter set: mechanical (Table 2) and thermal (Table 1).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Params {

@@ -47,12 +47,16 @@ pub use study::{
     read_study_table, study_table, worst_band,
 };
 pub use sweep::{
-    BANDS_JSON, Band, BandStats, BandsFile, Cell, CellRoot, Checkpoint, Counts, Interval, NaturalModeDoc,
-    Peak, RATES_CSV, RIGHTMOST, ROOTS_CSV, RateRow, RatesSpec, RootRow, RunInfo, SUMMARY_JSON, Summary,
-    SweepInfo, UnitResult, WorkStats,
+    BANDS_JSON, Band, BandStats, BandsFile, CRITICAL_SPEEDS_CSV, Cell, CellRoot, Checkpoint, Counts,
+    CriticalSpeedRow, GROWTH_MAP_CSV, Interval, NaturalModeDoc, PEAKS_CSV, Peak, PeakRow, RATES_CSV,
+    RIGHTMOST, ROOTS_CSV, RateRow, RatesSpec, RootRow, RunInfo, SUMMARY_JSON, Summary, SweepInfo, UnitResult,
+    WorkStats,
 };
 pub use table::{Row, read_csv, rows_block, write_csv, write_rows};
-pub use thermal::{REVOLUTIONS_CSV, RevolutionRow, THERMAL_CSV, ThermalRow};
+pub use thermal::{
+    REVOLUTIONS_CSV, RevolutionRow, THERMAL_CSV, THERMAL_JSON, THERMAL_SCHEMA_VERSION, ThermalDoc,
+    ThermalFinalDoc, ThermalRow,
+};
 
 /// Version of the bands.json and summary.json layouts.
 pub const SCHEMA_VERSION: u32 = 1;

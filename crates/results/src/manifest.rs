@@ -33,35 +33,54 @@ pub struct FileEntry {
     pub bytes: u64,
     /// SHA-256, lower-case hex.
     pub sha256: String,
+    /// Data rows of a CSV file (lines after the header).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rows: Option<u64>,
 }
 
 impl FileEntry {
-    /// The entry of `bytes` written as `name`.
+    /// The entry of `bytes` written as `name` (a `.csv` name records its
+    /// rows).
     pub fn of_bytes(name: &str, bytes: &[u8]) -> Self {
-        Self { name: name.to_owned(), bytes: bytes.len() as u64, sha256: sha256_hex(bytes) }
+        let rows = is_csv(name).then(|| csv_rows(bytes));
+        Self { name: name.to_owned(), bytes: bytes.len() as u64, sha256: sha256_hex(bytes), rows }
     }
 
     /// The entry of the file `dir/name` as it is on disk.
     pub fn of_file(dir: &Path, name: &str) -> Result<Self, ResultsError> {
         let path = dir.join(name);
-        let (sha256, bytes) = hash_file(&path)?;
-        Ok(Self { name: name.to_owned(), bytes, sha256 })
+        let (sha256, bytes, lines) = hash_file(&path)?;
+        let rows = is_csv(name).then(|| lines.saturating_sub(1));
+        Ok(Self { name: name.to_owned(), bytes, sha256, rows })
     }
 }
 
-fn hash_file(path: &Path) -> Result<(String, u64), ResultsError> {
+fn is_csv(name: &str) -> bool {
+    name.ends_with(".csv")
+}
+
+/// Data rows of CSV bytes: lines after the header.
+fn csv_rows(bytes: &[u8]) -> u64 {
+    (bytes.iter().filter(|&&b| b == b'\n').count() as u64).saturating_sub(1)
+}
+
+/// SHA-256, length and newline count of a file.
+fn hash_file(path: &Path) -> Result<(String, u64, u64), ResultsError> {
     let read_error = |source| ResultsError::Read { path: path.to_owned(), source };
     let mut file = std::fs::File::open(path).map_err(read_error)?;
     let mut hasher = crate::HashingWriter::new(std::io::sink());
     let mut buffer = vec![0u8; 1 << 16];
+    let mut lines = 0;
     loop {
         let n = file.read(&mut buffer).map_err(read_error)?;
         if n == 0 {
             break;
         }
+        lines += buffer[..n].iter().filter(|&&b| b == b'\n').count() as u64;
         std::io::Write::write_all(&mut hasher, &buffer[..n]).expect("a sink accepts everything");
     }
-    Ok(hasher.digest())
+    let (sha256, bytes) = hasher.digest();
+    Ok((sha256, bytes, lines))
 }
 
 /// One run's entry in the manifest.
@@ -166,19 +185,21 @@ pub fn verify_run(dir: &Path, kind: &str, files: &[&str]) -> Result<RunEntry, Re
             });
         };
         let path = dir.join(name);
-        let length = std::fs::metadata(&path)
-            .map_err(|source| ResultsError::Read { path: path.clone(), source })?
-            .len();
+        let (sha256, length, lines) = hash_file(&path)?;
         if length != recorded.bytes {
-            return Err(ResultsError::Malformed {
-                path,
-                message: format!(
+            let found = lines.saturating_sub(1);
+            let message = match recorded.rows {
+                Some(rows) if found < rows => format!(
+                    "{found} rows, the run wrote {rows}: {} rows are missing (the file was cut short)",
+                    rows - found
+                ),
+                _ => format!(
                     "{length} bytes, the run wrote {} (the file was cut short or changed since)",
                     recorded.bytes
                 ),
-            });
+            };
+            return Err(ResultsError::Malformed { path, message });
         }
-        let (sha256, _) = hash_file(&path)?;
         if sha256 != recorded.sha256 {
             return Err(ResultsError::Malformed {
                 path,
@@ -262,7 +283,7 @@ mod tests {
         assert!(err.contains("SHA-256"), "{err}");
         std::fs::write(d.join("roots.csv"), "a,b\n").unwrap();
         let err = verify_run(d, "sweep", &["roots.csv"]).unwrap_err().to_string();
-        assert!(err.contains("cut short"), "{err}");
+        assert!(err.contains("0 rows, the run wrote 1: 1 rows are missing"), "{err}");
         begin_run(d, "sweep").unwrap();
         let err = verify_run(d, "sweep", &["bands.json"]).unwrap_err().to_string();
         assert!(err.contains("interrupted"), "{err}");

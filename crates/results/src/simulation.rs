@@ -30,6 +30,8 @@ pub const SIMULATION_SCHEMA_VERSION: u32 = 1;
 pub struct SimulationDoc {
     /// [`SIMULATION_SCHEMA_VERSION`].
     pub schema_version: u32,
+    /// The parameters of the run (every key).
+    pub params: judder_io::ParamsDocument,
     /// Rotation speed f, Hz.
     pub speed_hz: f64,
     /// Simulated time, s.

@@ -128,6 +128,103 @@ impl RatesSpec {
 /// The series name of a strip's rightmost root in bands.json.
 pub const RIGHTMOST: &str = "rightmost";
 
+/// File name of the critical-speed export.
+pub const CRITICAL_SPEEDS_CSV: &str = "critical_speeds.csv";
+/// File name of the peak export.
+pub const PEAKS_CSV: &str = "peaks.csv";
+/// File name of the growth map (speed × hot-spot number).
+pub const GROWTH_MAP_CSV: &str = "growth_map.csv";
+
+/// One row of critical_speeds.csv: one unstable interval of one band.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CriticalSpeedRow {
+    /// Hot-spot number.
+    pub hot_spots: u32,
+    /// Series: anti-phase, in-phase or rightmost.
+    pub branch: String,
+    /// Critical speed where σ turns positive, Hz; empty at the grid's first speed.
+    #[serde(with = "crate::format::shortest_option")]
+    pub from_hz: Option<f64>,
+    /// Critical speed where σ turns negative again, Hz; empty at the grid's last speed.
+    #[serde(with = "crate::format::shortest_option")]
+    pub to_hz: Option<f64>,
+}
+
+impl Row for CriticalSpeedRow {
+    const HEADER: &'static [&'static str] = &["hot_spots", "branch", "from_hz", "to_hz"];
+}
+
+/// One row of peaks.csv: a growth maximum of one band.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PeakRow {
+    /// Hot-spot number.
+    pub hot_spots: u32,
+    /// Series: anti-phase, in-phase or rightmost.
+    pub branch: String,
+    /// Rotation speed of the peak, Hz.
+    #[serde(with = "shortest")]
+    pub speed_hz: f64,
+    /// Growth rate σω there, 1/s.
+    #[serde(with = "shortest")]
+    pub growth_per_s: f64,
+    /// Judder frequency there, Hz.
+    #[serde(with = "shortest")]
+    pub frequency_hz: f64,
+    /// Whether it is the band's largest growth over the grid.
+    pub is_global: bool,
+    /// Whether it sits at the first or last grid speed (the growth may rise
+    /// further outside the grid).
+    pub at_grid_edge: bool,
+}
+
+impl Row for PeakRow {
+    const HEADER: &'static [&'static str] =
+        &["hot_spots", "branch", "speed_hz", "growth_per_s", "frequency_hz", "is_global", "at_grid_edge"];
+}
+
+impl BandsFile {
+    /// The rows of critical_speeds.csv, in band order.
+    pub fn critical_speed_rows(&self) -> Vec<CriticalSpeedRow> {
+        self.bands
+            .iter()
+            .flat_map(|b| {
+                b.unstable.iter().map(|i| CriticalSpeedRow {
+                    hot_spots: b.hot_spots,
+                    branch: b.branch.clone(),
+                    from_hz: i.from_hz,
+                    to_hz: i.to_hz,
+                })
+            })
+            .collect()
+    }
+
+    /// The rows of peaks.csv, in band order: every interior peak and the
+    /// global peak (once), `grid` the first and last grid speeds, Hz.
+    pub fn peak_rows(&self, grid: [f64; 2]) -> Vec<PeakRow> {
+        let mut rows = Vec::new();
+        for b in &self.bands {
+            let row = |p: &Peak| PeakRow {
+                hot_spots: b.hot_spots,
+                branch: b.branch.clone(),
+                speed_hz: p.speed_hz,
+                growth_per_s: p.growth_per_s,
+                frequency_hz: p.frequency_hz,
+                is_global: b.peak == Some(*p),
+                at_grid_edge: p.speed_hz == grid[0] || p.speed_hz == grid[1],
+            };
+            let mut peaks: Vec<Peak> = b.peaks.clone();
+            if let Some(global) = b.peak
+                && !peaks.contains(&global)
+            {
+                peaks.push(global);
+                peaks.sort_by(|x, y| x.speed_hz.total_cmp(&y.speed_hz));
+            }
+            rows.extend(peaks.iter().map(row));
+        }
+        rows
+    }
+}
+
 /// A speed interval where a branch is unstable (σ > 0).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Interval {
@@ -158,8 +255,12 @@ pub struct Band {
     /// label), or "rightmost" (the strip's rightmost root, whatever its
     /// label: the stability verdict).
     pub branch: String,
-    /// Unstable speed intervals, increasing.
+    /// Unstable speed intervals (σ > 0), increasing.
     pub unstable: Vec<Interval>,
+    /// Speed intervals where the growth σω exceeds the sweep's threshold
+    /// (`BandsFile::threshold_growth_per_s`); the same as `unstable` for a
+    /// threshold of 0.
+    pub above_threshold: Vec<Interval>,
     /// Global maximum of the growth over the grid (refined when interior).
     pub peak: Option<Peak>,
     /// Every interior local maximum, refined, increasing in speed.
@@ -174,14 +275,19 @@ pub struct Band {
 pub struct BandsFile {
     /// [`SCHEMA_VERSION`].
     pub schema_version: u32,
-    /// One entry per (hot-spot number, branch), ordered by N then branch.
+    /// Growth rate above which a band counts as dangerous, 1/s (the sweep
+    /// file's `threshold_growth_per_s`, 0 by default).
+    pub threshold_growth_per_s: f64,
+    /// One entry per (hot-spot number, series), ordered by N then series
+    /// (anti-phase, in-phase, rightmost).
     pub bands: Vec<Band>,
 }
 
 impl BandsFile {
-    /// The bands of a finished analysis, with the current schema version.
-    pub fn new(bands: Vec<Band>) -> Self {
-        Self { schema_version: SCHEMA_VERSION, bands }
+    /// The bands of a finished analysis with `threshold` (1/s), with the
+    /// current schema version.
+    pub fn new(bands: Vec<Band>, threshold_growth_per_s: f64) -> Self {
+        Self { schema_version: SCHEMA_VERSION, threshold_growth_per_s, bands }
     }
 
     /// Reads `dir/bands.json`, checking its schema version and branches.
@@ -348,6 +454,9 @@ pub struct Summary {
     pub params: judder_io::ParamsDocument,
     /// Undamped natural modes of those parameters (Table 3).
     pub natural_modes: Vec<NaturalModeDoc>,
+    /// The vehicle, when the sweep gives one (for road speeds).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vehicle: Option<judder_io::VehicleSection>,
     /// Deterministic counts.
     pub counts: Counts,
     /// Wall time and threads of this run.

@@ -93,11 +93,21 @@ fn growth(f: f64, s: Complex64) -> f64 {
     s.re * TAU * f
 }
 
+/// What an edge is an edge of.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum EdgeKind {
+    /// σ = 0: a critical speed.
+    Sigma,
+    /// σω = the growth threshold.
+    Growth,
+}
+
 /// Work recorded by the streaming pass, done by [`BandAnalysis::finish`].
 #[derive(Debug, Clone, Copy)]
 enum Job {
-    /// σ changes sign between two consecutive present points.
-    Edge { series: usize, a: Point, b: Point },
+    /// σ (kind Sigma) or the growth minus the threshold (kind Growth)
+    /// changes sign between two consecutive present points.
+    Edge { series: usize, a: Point, b: Point, kind: EdgeKind },
     /// The growth has a local maximum at the middle point.
     Peak { series: usize, a: Point, b: Point, c: Point },
     /// A labelled root's step from `a` to `b` is not plainly its
@@ -123,7 +133,7 @@ struct Track {
 
 /// Results of a refinement job.
 enum Refined {
-    Edge { series: usize, at: Option<f64>, rising: bool, after: usize, bracket: (f64, f64) },
+    Edge { series: usize, at: Option<f64>, rising: bool, after: usize, bracket: (f64, f64), kind: EdgeKind },
     Peak { series: usize, peak: Option<Peak>, at: usize },
     Continuity { continuous: bool },
 }
@@ -134,6 +144,8 @@ pub struct BandAnalysis<'a> {
     tracks: Vec<Track>,
     jobs: Vec<Job>,
     speeds: usize,
+    /// Growth rate above which a band counts as dangerous, 1/s (≥ 0).
+    threshold: f64,
 }
 
 impl<'a> BandAnalysis<'a> {
@@ -152,7 +164,7 @@ impl<'a> BandAnalysis<'a> {
                 })
             })
             .collect();
-        Self { def, tracks, jobs: Vec::new(), speeds: 0 }
+        Self { def, tracks, jobs: Vec::new(), speeds: 0, threshold: def.threshold_growth_per_s() }
     }
 
     /// Feeds grid speed `k` (in order, from 0): `cells[strip]` is the cell of
@@ -181,7 +193,11 @@ impl<'a> BandAnalysis<'a> {
             track.unstable_points += u64::from(point.s.re > 0.0);
             if let Some(last) = track.last {
                 if (last.s.re > 0.0) != (point.s.re > 0.0) {
-                    self.jobs.push(Job::Edge { series: index, a: last, b: point });
+                    self.jobs.push(Job::Edge { series: index, a: last, b: point, kind: EdgeKind::Sigma });
+                }
+                let above = |p: &Point| growth(p.f, p.s) > self.threshold;
+                if self.threshold > 0.0 && above(&last) != above(&point) {
+                    self.jobs.push(Job::Edge { series: index, a: last, b: point, kind: EdgeKind::Growth });
                 }
                 if let Some(before) = track.before_last {
                     let (ga, gb, gc) =
@@ -202,15 +218,20 @@ impl<'a> BandAnalysis<'a> {
     /// with the counts of the analysis.
     pub fn finish(self) -> (Vec<Band>, BandStats) {
         let def = self.def;
-        let refined: Vec<Refined> =
-            self.jobs.par_iter().with_max_len(1).map(|job| refine(def, &self.tracks, job)).collect();
+        let threshold = self.threshold;
+        let refined: Vec<Refined> = self
+            .jobs
+            .par_iter()
+            .with_max_len(1)
+            .map(|job| refine(def, &self.tracks, job, threshold))
+            .collect();
         let mut stats = BandStats::default();
         let mut edges: Vec<Vec<Edge>> = vec![Vec::new(); self.tracks.len()];
         let mut peaks: Vec<Vec<(usize, Option<Peak>)>> = vec![Vec::new(); self.tracks.len()];
         for r in refined {
             match r {
-                Refined::Edge { series, at, rising, after, bracket } => {
-                    edges[series].push(Edge { after, at, rising, bracket });
+                Refined::Edge { series, at, rising, after, bracket, kind } => {
+                    edges[series].push(Edge { after, at, rising, bracket, kind });
                 }
                 Refined::Peak { series, peak, at } => peaks[series].push((at, peak)),
                 Refined::Continuity { continuous } => stats.branch_discontinuities += u64::from(!continuous),
@@ -221,7 +242,9 @@ impl<'a> BandAnalysis<'a> {
             .iter()
             .zip(edges)
             .zip(peaks)
-            .map(|((track, edges), peaks)| assemble(def, self.speeds, track, &edges, &peaks, &mut stats))
+            .map(|((track, edges), peaks)| {
+                assemble(def, self.speeds, threshold, track, &edges, &peaks, &mut stats)
+            })
             .collect();
         (bands, stats)
     }
@@ -265,21 +288,27 @@ fn probe(def: &SweepDefinition, n: u32, kind: SeriesKind, f: f64, a: &Point, b: 
     })
 }
 
-fn refine(def: &SweepDefinition, tracks: &[Track], job: &Job) -> Refined {
+fn refine(def: &SweepDefinition, tracks: &[Track], job: &Job, threshold: f64) -> Refined {
     match *job {
-        Job::Edge { series, a, b } => {
+        Job::Edge { series, a, b, kind } => {
             let track = &tracks[series];
             let n = def.hot_spots()[track.strip];
+            // σ, or σω − threshold: both rise where the band begins.
+            let value = |f: f64, s: Complex64| match kind {
+                EdgeKind::Sigma => s.re,
+                EdgeKind::Growth => growth(f, s) - threshold,
+            };
             let at = brent_zero(
-                |f| probe(def, n, track.kind, f, &a, &b).map(|s| s.re),
+                |f| probe(def, n, track.kind, f, &a, &b).map(|s| value(f, s)),
                 a.f,
                 b.f,
-                a.s.re,
-                b.s.re,
+                value(a.f, a.s),
+                value(b.f, b.s),
                 EDGE_TOLERANCE_HZ,
             )
             .ok();
-            Refined::Edge { series, at, rising: b.s.re > 0.0, after: a.k, bracket: (a.f, b.f) }
+            let rising = value(b.f, b.s) > 0.0;
+            Refined::Edge { series, at, rising, after: a.k, bracket: (a.f, b.f), kind }
         }
         Job::Peak { series, a, b, c } => {
             let track = &tracks[series];
@@ -340,9 +369,12 @@ fn retracks(def: &SweepDefinition, n: u32, branch: Branch, a: &Point, b: &Point)
     true
 }
 
-/// A refined (or not) sign change of σ along a series.
+/// A refined (or not) sign change of σ (or of σω − threshold) along a
+/// series.
 #[derive(Debug, Clone, Copy)]
 struct Edge {
+    /// Of σ or of the growth over the threshold.
+    kind: EdgeKind,
     /// Speed index of the grid point before it.
     after: usize,
     /// The critical speed, Hz; None when the refinement failed.
@@ -361,40 +393,22 @@ struct Edge {
 fn assemble(
     def: &SweepDefinition,
     speeds: usize,
+    threshold: f64,
     track: &Track,
     edges: &[Edge],
     peaks: &[(usize, Option<Peak>)],
     stats: &mut BandStats,
 ) -> Band {
-    let grid = def.speeds();
-    let mut unstable = Vec::new();
-    if let Some(first) = track.first {
-        let mut open = (first.s.re > 0.0).then_some(if first.k == 0 { None } else { Some(first.f) });
-        let mut edges = edges.to_vec();
-        edges.sort_by_key(|e| e.after);
-        for e in edges {
-            let edge = match e.at {
-                Some(at) => {
-                    stats.edges += 1;
-                    at
-                }
-                None => {
-                    stats.unrefined += 1;
-                    if e.rising { e.bracket.1 } else { e.bracket.0 }
-                }
-            };
-            if e.rising {
-                open = Some(Some(edge));
-            } else if let Some(from) = open.take() {
-                unstable.push(Interval { from_hz: from, to_hz: Some(edge) });
-            }
-        }
-        if let Some(from) = open {
-            let last = track.last.map_or(0, |p| p.k);
-            let to_hz = if last + 1 == speeds { None } else { Some(grid.at(last)) };
-            unstable.push(Interval { from_hz: from, to_hz });
-        }
-    }
+    let mut edges = edges.to_vec();
+    edges.sort_by_key(|e| e.after);
+    let sigma: Vec<Edge> = edges.iter().copied().filter(|e| e.kind == EdgeKind::Sigma).collect();
+    let unstable = intervals(def, speeds, track, &sigma, |p| p.s.re > 0.0, stats);
+    let above_threshold = if threshold > 0.0 {
+        let growth_edges: Vec<Edge> = edges.iter().copied().filter(|e| e.kind == EdgeKind::Growth).collect();
+        intervals(def, speeds, track, &growth_edges, |p| growth(p.f, p.s) > threshold, stats)
+    } else {
+        unstable.clone()
+    };
     let mut peaks = peaks.to_vec();
     peaks.sort_by_key(|p| p.0);
     let mut interior = Vec::with_capacity(peaks.len());
@@ -415,8 +429,48 @@ fn assemble(
         hot_spots: def.hot_spots()[track.strip],
         branch: track.kind.name().to_owned(),
         unstable,
+        above_threshold,
         peak,
         peaks: interior,
         unstable_fraction: track.unstable_points as f64 / speeds.max(1) as f64,
     }
+}
+
+/// The intervals where `inside` holds along a series, from its first point
+/// and its refined edges (in order).
+fn intervals(
+    def: &SweepDefinition,
+    speeds: usize,
+    track: &Track,
+    edges: &[Edge],
+    inside: impl Fn(&Point) -> bool,
+    stats: &mut BandStats,
+) -> Vec<Interval> {
+    let grid = def.speeds();
+    let mut out = Vec::new();
+    let Some(first) = track.first else { return out };
+    let mut open = inside(&first).then_some(if first.k == 0 { None } else { Some(first.f) });
+    for e in edges {
+        let edge = match e.at {
+            Some(at) => {
+                stats.edges += 1;
+                at
+            }
+            None => {
+                stats.unrefined += 1;
+                if e.rising { e.bracket.1 } else { e.bracket.0 }
+            }
+        };
+        if e.rising {
+            open = Some(Some(edge));
+        } else if let Some(from) = open.take() {
+            out.push(Interval { from_hz: from, to_hz: Some(edge) });
+        }
+    }
+    if let Some(from) = open {
+        let last = track.last.map_or(0, |p| p.k);
+        let to_hz = if last + 1 == speeds { None } else { Some(grid.at(last)) };
+        out.push(Interval { from_hz: from, to_hz });
+    }
+    out
 }

@@ -7,9 +7,9 @@ use std::time::Instant;
 use judder_io::{AtomicFile, ParamsDocument};
 use judder_model::{ThermalRates, natural_modes};
 use judder_results::{
-    BANDS_JSON, BandsFile, Counts, FileEntry, HashingWriter, NaturalModeDoc, RATES_CSV, ROOTS_CSV, RateRow,
-    RootRow, Row, RunInfo, SUMMARY_JSON, SWEEP_RUN, Summary, SweepInfo, WorkStats, begin_run, finish_run,
-    rows_block, to_json_text,
+    BANDS_JSON, BandsFile, CRITICAL_SPEEDS_CSV, Counts, FileEntry, GROWTH_MAP_CSV, HashingWriter,
+    NaturalModeDoc, PEAKS_CSV, RATES_CSV, ROOTS_CSV, RateRow, RootRow, Row, RunInfo, SUMMARY_JSON, SWEEP_RUN,
+    Summary, SweepInfo, WorkStats, begin_run, finish_run, rows_block, to_json_text,
 };
 
 use crate::bands::BandAnalysis;
@@ -77,6 +77,11 @@ pub fn merge_map_with(
         files.push(FileEntry::of_bytes(name, bytes));
     }
     let mut roots_file = HashedFile::create(out, ROOTS_CSV)?;
+    let mut map_file = HashedFile::create(out, GROWTH_MAP_CSV)?;
+    let header: Vec<String> = std::iter::once("speed_hz".to_owned())
+        .chain(def.hot_spots().iter().map(|n| format!("n{n}")))
+        .collect();
+    map_file.write(format!("{}\n", header.join(",")).as_bytes())?;
     let mut rates_file = if thermal { Some(HashedFile::create(out, RATES_CSV)?) } else { None };
     roots_file.write(format!("{}\n", RootRow::header_line()).as_bytes())?;
     if let Some(file) = rates_file.as_mut() {
@@ -110,6 +115,7 @@ pub fn merge_map_with(
                 }
             };
             analysis.push(k, &cells, rates);
+            map_file.write(growth_map_row(def.speeds().at(k), &cells).as_bytes())?;
         }
         if let Some(file) = rates_file.as_mut() {
             file.write(&rows_block(&rate_rows))?;
@@ -119,11 +125,15 @@ pub fn merge_map_with(
     let (bands, band_stats) = analysis.finish();
     let bands_s = bands_started.elapsed().as_secs_f64();
     files.push(roots_file.commit()?);
+    files.push(map_file.commit()?);
     if let Some(file) = rates_file {
         files.push(file.commit()?);
     }
-    let bands_file = BandsFile::new(bands);
+    let bands_file = BandsFile::new(bands, def.threshold_growth_per_s());
     files.push(write_document(out, BANDS_JSON, &bands_file)?);
+    let grid = [def.speeds().at(0), def.speeds().at(def.speeds().len() - 1)];
+    files.push(write_table(out, CRITICAL_SPEEDS_CSV, &bands_file.critical_speed_rows())?);
+    files.push(write_table(out, PEAKS_CSV, &bands_file.peak_rows(grid))?);
     let speeds = def.speeds();
     let summary = Summary {
         schema_version: judder_results::SCHEMA_VERSION,
@@ -142,6 +152,7 @@ pub fn merge_map_with(
             .iter()
             .map(|mode| NaturalModeDoc { frequency_hz: mode.frequency_hz, shape: mode.shape })
             .collect(),
+        vehicle: def.vehicle().map(judder_io::VehicleSection),
         counts: Counts { roots, work, bands: band_stats },
         run: RunInfo {
             wall_time_s: run.started.elapsed().as_secs_f64(),
@@ -164,17 +175,25 @@ struct HashedFile {
     path: std::path::PathBuf,
     file: AtomicFile,
     hasher: HashingWriter<std::io::Sink>,
+    lines: u64,
 }
 
 impl HashedFile {
     fn create(dir: &Path, name: &'static str) -> Result<Self, SweepError> {
         let path = dir.join(name);
-        Ok(Self { name, file: AtomicFile::create(&path)?, path, hasher: HashingWriter::new(std::io::sink()) })
+        Ok(Self {
+            name,
+            file: AtomicFile::create(&path)?,
+            path,
+            hasher: HashingWriter::new(std::io::sink()),
+            lines: 0,
+        })
     }
 
     fn write(&mut self, bytes: &[u8]) -> Result<(), SweepError> {
         use std::io::Write as _;
         self.hasher.write_all(bytes).expect("a sink accepts everything");
+        self.lines += bytes.iter().filter(|&&b| b == b'\n').count() as u64;
         self.file
             .writer()
             .write_all(bytes)
@@ -184,7 +203,7 @@ impl HashedFile {
     fn commit(self) -> Result<FileEntry, SweepError> {
         let (sha256, bytes) = self.hasher.digest();
         self.file.commit()?;
-        Ok(FileEntry { name: self.name.to_owned(), bytes, sha256 })
+        Ok(FileEntry { name: self.name.to_owned(), bytes, sha256, rows: Some(self.lines.saturating_sub(1)) })
     }
 }
 
@@ -193,4 +212,30 @@ fn write_document<T: serde::Serialize>(dir: &Path, name: &str, value: &T) -> Res
     let text = to_json_text(value);
     judder_io::atomic_write(&dir.join(name), text.as_bytes())?;
     Ok(FileEntry::of_bytes(name, text.as_bytes()))
+}
+
+/// One row of growth_map.csv: the speed, then the growth rate σω (1/s) of
+/// each strip's rightmost root, empty where the cell is not certified or
+/// holds no root in the σ region.
+fn growth_map_row(speed_hz: f64, cells: &[&judder_results::Cell]) -> String {
+    use std::fmt::Write as _;
+    let mut row = format!("{speed_hz:?}");
+    for cell in cells {
+        row.push(',');
+        if cell.certified
+            && let Some(root) = cell.roots.first()
+        {
+            let _ = write!(row, "{:?}", root.sigma * std::f64::consts::TAU * speed_hz);
+        }
+    }
+    row.push('\n');
+    row
+}
+
+/// Writes a CSV table atomically and returns its manifest entry.
+fn write_table<R: Row>(dir: &Path, name: &str, rows: &[R]) -> Result<FileEntry, SweepError> {
+    let mut bytes = format!("{}\n", R::header_line()).into_bytes();
+    judder_results::write_rows(&mut bytes, rows).expect("writing to memory cannot fail");
+    judder_io::atomic_write(&dir.join(name), &bytes)?;
+    Ok(FileEntry::of_bytes(name, &bytes))
 }

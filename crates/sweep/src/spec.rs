@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 
 use judder_det::{DEFAULT_SIGMA_RANGE, MAX_HOT_SPOTS, Region};
 use judder_io::ParamsDocument;
-use judder_model::{Params, ThermalRates};
+use judder_model::{Params, ThermalRates, Vehicle};
 pub use judder_results::RatesSpec;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
@@ -41,6 +41,8 @@ pub const MAX_REFINE: u32 = 16;
 /// Largest |σ| of a search region (far left the delay term vanishes, far
 /// right the neutral chain of roots).
 pub const MAX_SIGMA: f64 = 5.0;
+/// Largest growth threshold, 1/s.
+pub const MAX_THRESHOLD_PER_S: f64 = 1e4;
 /// Longest sweep name, characters.
 pub const MAX_NAME_CHARS: usize = 100;
 
@@ -67,6 +69,13 @@ pub struct SweepFile {
     /// Search range of σ for every strip.
     #[serde(default, deserialize_with = "judder_io::strict::object")]
     pub region: SigmaRange,
+    /// Growth rate above which a band counts as dangerous, 1/s (default 0:
+    /// every unstable band).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub threshold_growth_per_s: Option<f64>,
+    /// The vehicle, for road speeds (`{"rolling_radius_m": 0.31}`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vehicle: Option<judder_io::VehicleSection>,
     /// Parameter axes: a study of one map per parameter set.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub vary: Option<Vec<crate::study::AxisSpec>>,
@@ -233,9 +242,21 @@ pub struct SweepDefinition {
     hot_spots: Vec<u32>,
     rates: RatesSpec,
     sigma_range: (f64, f64),
+    threshold_growth_per_s: f64,
+    vehicle: Option<Vehicle>,
 }
 
 impl SweepDefinition {
+    /// Growth rate above which a band counts as dangerous, 1/s (≥ 0).
+    pub fn threshold_growth_per_s(&self) -> f64 {
+        self.threshold_growth_per_s
+    }
+
+    /// The vehicle, when the sweep or its parameters give one.
+    pub fn vehicle(&self) -> Option<Vehicle> {
+        self.vehicle
+    }
+
     /// Name (the default output directory name).
     pub fn name(&self) -> &str {
         &self.name
@@ -518,7 +539,19 @@ fn parse_file_with(
             r.sigma_min, r.sigma_max
         )));
     }
+    let threshold = file.threshold_growth_per_s.unwrap_or(0.0);
+    if !(threshold.is_finite() && (0.0..=MAX_THRESHOLD_PER_S).contains(&threshold)) {
+        return Err(invalid(format!(
+            "threshold_growth_per_s must be from 0 to {MAX_THRESHOLD_PER_S} 1/s, got {threshold}"
+        )));
+    }
+    let vehicle = file.vehicle.map(|v| v.0).or(doc.vehicle());
+    if let Some(v) = vehicle {
+        v.validate().map_err(|e| invalid(e.to_string()))?;
+    }
     let def = SweepDefinition {
+        threshold_growth_per_s: threshold,
+        vehicle,
         name: file.name.clone(),
         file_sha256: hex(&Sha256::digest(text.as_bytes())),
         params,

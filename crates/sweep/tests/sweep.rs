@@ -229,3 +229,107 @@ fn thermal_rates_mode_uses_the_section_2_model() {
     assert!((want - row.sigma).abs() < 1e-9);
     assert!((want - sigma_at(&def, ThermalRates::UNIT, 10, "anti-phase", 41.39)).abs() > 1e-9);
 }
+
+/// A growth threshold: `above_threshold` holds the speeds where σω exceeds
+/// it, each finite edge a speed where σω equals it; the weak in-phase growth
+/// (≈ 0.2 1/s here) stays below 0.7 1/s.
+#[test]
+fn growth_threshold_intervals() {
+    let def = sweep(
+        r#"{"name": "threshold", "speed_hz": {"from": 38.0, "to": 45.0, "step": 0.05},
+            "hot_spots": {"from": 9, "to": 11}, "threshold_growth_per_s": 0.7}"#,
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let bands = run_checked(&def, dir.path(), 2);
+    assert_eq!(bands.threshold_growth_per_s, 0.7);
+    let mut edges = 0;
+    for band in &bands.bands {
+        if band.branch == "in-phase" {
+            assert!(band.above_threshold.is_empty(), "{band:?}");
+            assert!(!band.unstable.is_empty());
+        }
+        for interval in &band.above_threshold {
+            // Inside some unstable interval.
+            assert!(
+                band.unstable
+                    .iter()
+                    .any(|u| u.from_hz.is_none_or(|f| interval.from_hz.is_some_and(|g| f <= g)))
+            );
+            for f in [interval.from_hz, interval.to_hz].into_iter().flatten() {
+                let g = sigma_at(&def, ThermalRates::UNIT, band.hot_spots, &band.branch, f)
+                    * std::f64::consts::TAU
+                    * f;
+                assert!((g - 0.7).abs() < 1e-7, "N = {} {}: σω({f}) = {g}", band.hot_spots, band.branch);
+                edges += 1;
+            }
+        }
+    }
+    assert!(edges >= 4, "{edges}");
+}
+
+/// The spreadsheet exports agree with bands.json and roots.csv: one row of
+/// critical_speeds.csv per unstable interval, peaks.csv every interior peak
+/// and each band's global one, growth_map.csv the rightmost growth of each
+/// cell.
+#[test]
+fn exports_agree_with_bands_and_roots() {
+    use judder_results::{CriticalSpeedRow, PeakRow, read_csv};
+    let def = sweep(RESONANCE);
+    let dir = tempfile::tempdir().unwrap();
+    let bands = run_checked(&def, dir.path(), 2);
+    let mut critical = Vec::new();
+    read_csv(&dir.path().join("critical_speeds.csv"), |r: CriticalSpeedRow| {
+        critical.push(r);
+        Ok(())
+    })
+    .unwrap();
+    let expected: Vec<_> = bands
+        .bands
+        .iter()
+        .flat_map(|b| b.unstable.iter().map(move |i| (b.hot_spots, b.branch.clone(), i.from_hz, i.to_hz)))
+        .collect();
+    let got: Vec<_> = critical.iter().map(|r| (r.hot_spots, r.branch.clone(), r.from_hz, r.to_hz)).collect();
+    assert_eq!(got, expected);
+    assert!(
+        read(dir.path(), "critical_speeds.csv").lines().any(|l| l.ends_with(',')),
+        "an open end is an empty cell"
+    );
+    let mut peaks = Vec::new();
+    read_csv(&dir.path().join("peaks.csv"), |r: PeakRow| {
+        peaks.push(r);
+        Ok(())
+    })
+    .unwrap();
+    for band in &bands.bands {
+        let mine: Vec<&PeakRow> =
+            peaks.iter().filter(|p| p.hot_spots == band.hot_spots && p.branch == band.branch).collect();
+        let global: Vec<_> = mine.iter().filter(|p| p.is_global).collect();
+        assert_eq!(global.len(), 1, "{band:?}");
+        assert_eq!(global[0].growth_per_s, band.peak.unwrap().growth_per_s);
+        for p in &band.peaks {
+            assert!(mine.iter().any(|r| r.speed_hz == p.speed_hz && r.growth_per_s == p.growth_per_s));
+        }
+        for r in &mine {
+            assert_eq!(r.at_grid_edge, r.speed_hz == 38.0 || r.speed_hz == 45.0);
+        }
+    }
+    // growth_map.csv: the rightmost growth of every cell.
+    let map = read(dir.path(), "growth_map.csv");
+    let mut lines = map.lines();
+    assert_eq!(lines.next(), Some("speed_hz,n9,n10,n11"));
+    let roots = rows(dir.path());
+    let mut count = 0;
+    for line in lines {
+        let fields: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        for (j, n) in (9..=11).enumerate() {
+            let best = roots
+                .iter()
+                .filter(|r| r.speed_hz == fields[0] && r.hot_spots == n)
+                .map(|r| r.growth_per_s)
+                .fold(f64::NEG_INFINITY, f64::max);
+            assert_eq!(fields[j + 1], best, "{line}");
+        }
+        count += 1;
+    }
+    assert_eq!(count, def.speeds().len());
+}

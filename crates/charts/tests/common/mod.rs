@@ -157,6 +157,7 @@ impl SweepFixture {
                 bands.push(Band {
                     hot_spots: n,
                     branch: branch.name().into(),
+                    above_threshold: unstable.clone(),
                     unstable,
                     peak: Some(peak),
                     peaks,
@@ -190,7 +191,7 @@ impl SweepFixture {
         let bands = self.bands();
         let edges =
             bands.iter().flat_map(|b| &b.unstable).flat_map(|i| [i.from_hz, i.to_hz]).flatten().count();
-        run.json(BANDS_JSON, &BandsFile::new(bands)).unwrap();
+        run.json(BANDS_JSON, &BandsFile::new(bands, 0.0)).unwrap();
         let speeds = self.speeds();
         if self.thermal_rates {
             let rates: Vec<RateRow> = speeds
@@ -222,6 +223,7 @@ impl SweepFixture {
                 .iter()
                 .map(|m| NaturalModeDoc { frequency_hz: m.frequency_hz, shape: m.shape })
                 .collect(),
+            vehicle: None,
             counts: Counts {
                 roots: rows.len() as u64,
                 work: WorkStats {
@@ -351,6 +353,7 @@ pub fn sim_into(dir: &Path) {
     run.csv(HOTSPOTS_CSV, &hot_spots).unwrap();
     let steps_per_rev = 2219;
     let doc = SimulationDoc {
+        params: ParamsDocument::full(&Params::paper()),
         schema_version: SIMULATION_SCHEMA_VERSION,
         speed_hz: 41.39,
         duration_s: 2.0,

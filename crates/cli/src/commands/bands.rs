@@ -41,7 +41,7 @@ fn sorted(file: &BandsFile) -> BandsFile {
         let g = |x: &Band| x.peak.map_or(f64::NEG_INFINITY, |p| p.growth_per_s);
         g(b).total_cmp(&g(a)).then(a.hot_spots.cmp(&b.hot_spots)).then(a.branch.cmp(&b.branch))
     });
-    BandsFile { schema_version: file.schema_version, bands }
+    BandsFile { bands, ..file.clone() }
 }
 
 /// Prints the bands as a table, most dangerous first.

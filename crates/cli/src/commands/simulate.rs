@@ -203,6 +203,7 @@ fn simulate(
     let root = &linear.root;
     let json = SimulationDoc {
         schema_version: SIMULATION_SCHEMA_VERSION,
+        params: judder_io::ParamsDocument::full(params).with_vehicle(args.params.document()?.vehicle()),
         speed_hz: plan.speed_hz,
         duration_s: plan.duration_s,
         steps_per_rev: plan.steps_per_rev,

@@ -3,9 +3,12 @@
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
-use judder_results::{REVOLUTIONS_CSV, RevolutionRow, RunWriter, THERMAL_CSV, THERMAL_RUN, ThermalRow};
+use judder_io::ParamsDocument;
+use judder_results::{
+    REVOLUTIONS_CSV, RevolutionRow, RunWriter, THERMAL_CSV, THERMAL_JSON, THERMAL_RUN,
+    THERMAL_SCHEMA_VERSION, ThermalDoc, ThermalFinalDoc, ThermalRow,
+};
 use judder_thermal::{ThermalHistory, ThermalRun, simulate};
-use serde::Serialize;
 
 use super::{ParamsArg, print_json};
 use crate::failure::{Failure, InputContext};
@@ -56,31 +59,6 @@ pub struct Args {
     json: bool,
 }
 
-#[derive(Serialize)]
-struct ThermalJson {
-    omega_rad_s: f64,
-    speed_hz: f64,
-    q_in_w_m2: f64,
-    h_w_m2k: f64,
-    loss_ratio: f64,
-    dt_s: f64,
-    dt_max_s: f64,
-    steps_per_rev: u64,
-    alpha: f64,
-    beta: f64,
-    #[serde(rename = "final")]
-    last: FinalJson,
-    energy_error: f64,
-}
-
-#[derive(Serialize)]
-struct FinalJson {
-    surface_inner_k: f64,
-    surface_outer_k: f64,
-    mean_k: f64,
-    thickness_m: f64,
-}
-
 pub fn run(args: &Args) -> Result<(), Failure> {
     args.params.without_rates("thermal")?;
     let params = args.params.load()?;
@@ -92,32 +70,35 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     let run = ThermalRun { refine: args.refine, steps_per_rev: args.steps_per_rev, ..run };
     let history = simulate(&params.thermal, &run).input()?;
     let rates = history.last_rates();
-    if let Some(dir) = &args.out {
-        write_files(dir, &history)?;
-    }
     let last = *history.final_sample();
     let speed_hz = args.speed_hz.unwrap_or(history.omega_rad_s / (2.0 * PI));
+    let doc = ThermalDoc {
+        schema_version: THERMAL_SCHEMA_VERSION,
+        params: ParamsDocument::full(&params).with_vehicle(args.params.document()?.vehicle()),
+        omega_rad_s: history.omega_rad_s,
+        speed_hz,
+        duration_s: last.t_s,
+        q_in_w_m2: history.q_in_w_m2,
+        h_w_m2k: history.h_w_m2k,
+        loss_ratio: history.loss_ratio,
+        dt_s: history.dt_s,
+        dt_max_s: history.dt_max_s,
+        steps_per_rev: history.steps_per_rev,
+        alpha: rates.as_ref().ok().map(|r| r.alpha),
+        beta: rates.as_ref().ok().map(|r| r.beta),
+        last: ThermalFinalDoc {
+            surface_inner_k: last.surface_inner_k,
+            surface_outer_k: last.surface_outer_k,
+            mean_k: last.mean_k,
+            thickness_m: last.thickness_m,
+        },
+        energy_error: history.energy_error,
+    };
+    if let Some(dir) = &args.out {
+        write_files(dir, &history, &doc)?;
+    }
     if args.json {
-        let rates = rates.input()?;
-        return print_json(&ThermalJson {
-            omega_rad_s: history.omega_rad_s,
-            speed_hz,
-            q_in_w_m2: history.q_in_w_m2,
-            h_w_m2k: history.h_w_m2k,
-            loss_ratio: history.loss_ratio,
-            dt_s: history.dt_s,
-            dt_max_s: history.dt_max_s,
-            steps_per_rev: history.steps_per_rev,
-            alpha: rates.alpha,
-            beta: rates.beta,
-            last: FinalJson {
-                surface_inner_k: last.surface_inner_k,
-                surface_outer_k: last.surface_outer_k,
-                mean_k: last.mean_k,
-                thickness_m: last.thickness_m,
-            },
-            energy_error: history.energy_error,
-        });
+        return print_json(&doc);
     }
     println!(
         "Disc temperature at ω = {} rad/s (f = {:.4} Hz), {} steps to t = {:.6} s (Section 2, Eqs. 5–9)",
@@ -153,7 +134,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     Ok(())
 }
 
-fn write_files(dir: &Path, history: &ThermalHistory) -> Result<(), Failure> {
+fn write_files(dir: &Path, history: &ThermalHistory, doc: &ThermalDoc) -> Result<(), Failure> {
     let _lock = super::lock(dir, "judder thermal")?;
     let runtime = |e: judder_results::ResultsError| Failure::Runtime(e.into());
     let mut run = RunWriter::begin(dir, THERMAL_RUN).map_err(runtime)?;
@@ -182,6 +163,7 @@ fn write_files(dir: &Path, history: &ThermalHistory) -> Result<(), Failure> {
         })
         .collect();
     run.csv(REVOLUTIONS_CSV, &revolutions).map_err(runtime)?;
+    run.json(THERMAL_JSON, doc).map_err(runtime)?;
     run.finish(&format!("omega {} rad/s, {} steps", history.omega_rad_s, history.total_steps))
         .map_err(runtime)
 }
