@@ -79,9 +79,54 @@ pub mod branch_name {
     }
 }
 
+/// A number for people: `significant` significant digits, trailing zeros
+/// dropped; plain from 0.001 to 100 000, otherwise in engineering notation
+/// (an exponent that is a multiple of 3: `1.9e6`, `6.29246e-6`,
+/// `934e-12`). Files always use the shortest round-trip form instead.
+pub fn engineering(x: f64, significant: usize) -> String {
+    if !x.is_finite() {
+        return format!("{x}");
+    }
+    if x == 0.0 {
+        return "0".to_owned();
+    }
+    let significant = significant.clamp(1, 17);
+    let magnitude = x.abs().log10().floor() as i32;
+    let trim = |text: String| -> String {
+        if text.contains('.') { text.trim_end_matches('0').trim_end_matches('.').to_owned() } else { text }
+    };
+    if (-3..5).contains(&magnitude) {
+        let decimals = (significant as i32 - 1 - magnitude).max(0) as usize;
+        return trim(format!("{x:.decimals$}"));
+    }
+    let exponent = 3 * magnitude.div_euclid(3);
+    let mantissa = x / 10f64.powi(exponent);
+    let decimals = (significant as i32 - 1 - (magnitude - exponent)).max(0) as usize;
+    let text = trim(format!("{mantissa:.decimals$}"));
+    // Rounding may carry the mantissa to 1000.
+    if text.trim_start_matches('-').starts_with("1000") {
+        return engineering(x.signum() * 10f64.powi(exponent + 3), significant);
+    }
+    format!("{text}e{exponent}")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn engineering_notation() {
+        assert_eq!(engineering(1.9e6, 4), "1.9e6");
+        assert_eq!(engineering(6.292459068956534e-6, 6), "6.29246e-6");
+        assert_eq!(engineering(9.34e-10, 4), "934e-12");
+        assert_eq!(engineering(96.0, 4), "96");
+        assert_eq!(engineering(32695.3809, 6), "32695.4");
+        assert_eq!(engineering(0.00123456, 3), "0.00123");
+        assert_eq!(engineering(-36e6, 4), "-36e6");
+        assert_eq!(engineering(999999.9, 3), "1e6");
+        assert_eq!(engineering(0.0, 3), "0");
+        assert_eq!(engineering(41.389492308017786, 6), "41.3895");
+    }
 
     #[test]
     fn shortest_is_rusts_round_trip_form() {

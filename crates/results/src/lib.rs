@@ -21,6 +21,7 @@
 
 mod error;
 pub mod format;
+mod headline;
 mod integrity;
 mod json;
 mod manifest;
@@ -29,8 +30,10 @@ mod study;
 mod sweep;
 mod table;
 mod thermal;
+mod units;
 
 pub use error::ResultsError;
+pub use headline::{HeadlineRow, headline};
 pub use integrity::{HashingWriter, sha256_hex};
 pub use json::{MAX_JSON_BYTES, check_schema, read_json, to_json_text, write_json};
 pub use manifest::{
@@ -57,6 +60,7 @@ pub use thermal::{
     REVOLUTIONS_CSV, RevolutionRow, THERMAL_CSV, THERMAL_JSON, THERMAL_SCHEMA_VERSION, ThermalDoc,
     ThermalFinalDoc, ThermalRow,
 };
+pub use units::{SpeedScale, SpeedUnit};
 
 /// Version of the bands.json and summary.json layouts.
 pub const SCHEMA_VERSION: u32 = 1;
