@@ -3,8 +3,10 @@
 //! The lock is an advisory `flock` on `DIR/.lock` (std's `File::try_lock`),
 //! held for as long as the [`DirLock`] lives and released by the operating
 //! system when the process ends, however it ends: a killed run never leaves
-//! a stale lock. The file itself stays; it names the last holder, so that a
-//! second writer is told who has the directory.
+//! a stale lock. The file itself stays; while the lock is held it names the
+//! holder, so that a second writer is told who has the directory. A holder
+//! empties it when it lets go; a record left by a killed holder names a
+//! process that no longer runs and is never reported.
 
 use std::fs::{File, OpenOptions, TryLockError};
 use std::io::{Read, Seek, Write};
@@ -18,14 +20,15 @@ pub const LOCK_FILE: &str = ".lock";
 /// An exclusive lock on a directory (see the module documentation).
 #[derive(Debug)]
 pub struct DirLock {
-    _file: File,
+    file: File,
     path: PathBuf,
 }
 
 impl DirLock {
     /// Takes the lock of the existing directory `dir`, recording `holder`
     /// (e.g. the command line) with the process id and the time; fails at
-    /// once, naming the current holder, when another process has it.
+    /// once (within half a second), naming the current holder, when another
+    /// process has it.
     pub fn acquire(dir: &Path, holder: &str) -> Result<Self, IoError> {
         let path = dir.join(LOCK_FILE);
         let write_error = |source| IoError::Write { path: path.clone(), source };
@@ -36,12 +39,27 @@ impl DirLock {
             .truncate(false)
             .open(&path)
             .map_err(write_error)?;
-        match file.try_lock() {
-            Ok(()) => {}
-            Err(TryLockError::WouldBlock) => {
-                return Err(IoError::Locked { dir: dir.to_owned(), holder: read_holder(&mut file) });
+        // A contender that comes in between a holder taking the lock and
+        // writing its record (or between a holder emptying its record and
+        // letting go) reads no live holder: it tries again, for up to half a
+        // second, rather than report nobody or a process that has gone.
+        let mut attempts = 0;
+        loop {
+            match file.try_lock() {
+                Ok(()) => break,
+                Err(TryLockError::WouldBlock) => {
+                    if let Some(holder) = live_holder(&mut file) {
+                        return Err(IoError::Locked { dir: dir.to_owned(), holder });
+                    }
+                    attempts += 1;
+                    if attempts == 50 {
+                        let holder = "another process".to_owned();
+                        return Err(IoError::Locked { dir: dir.to_owned(), holder });
+                    }
+                    std::thread::sleep(std::time::Duration::from_millis(10));
+                }
+                Err(TryLockError::Error(source)) => return Err(write_error(source)),
             }
-            Err(TryLockError::Error(source)) => return Err(write_error(source)),
         }
         let since = std::time::SystemTime::now()
             .duration_since(std::time::SystemTime::UNIX_EPOCH)
@@ -50,7 +68,7 @@ impl DirLock {
         file.set_len(0).map_err(write_error)?;
         file.rewind().map_err(write_error)?;
         file.write_all(record.as_bytes()).map_err(write_error)?;
-        Ok(Self { _file: file, path })
+        Ok(Self { file, path })
     }
 
     /// The lock file.
@@ -59,22 +77,34 @@ impl DirLock {
     }
 }
 
-/// The holder recorded in a lock file held by another process. The holder
-/// writes its record right after taking the lock; a contender that comes in
-/// between waits for it (up to half a second) rather than report nobody.
-fn read_holder(file: &mut File) -> String {
-    for _ in 0..50 {
-        let mut text = String::new();
-        if file.rewind().is_ok()
-            && file.read_to_string(&mut text).is_ok()
-            && text.ends_with('\n')
-            && let Some(line) = text.lines().next()
-        {
-            return line.trim().to_owned();
-        }
-        std::thread::sleep(std::time::Duration::from_millis(10));
+impl Drop for DirLock {
+    /// Empties the record before the lock is released (when the file
+    /// closes), so no later contender reads this process as the holder.
+    fn drop(&mut self) {
+        let _ = self.file.set_len(0);
     }
-    "another process".to_owned()
+}
+
+/// The holder recorded in a lock file, if it is complete and names a
+/// process that still runs.
+fn live_holder(file: &mut File) -> Option<String> {
+    let mut text = String::new();
+    file.rewind().ok()?;
+    file.read_to_string(&mut text).ok()?;
+    let line = text.lines().next().filter(|_| text.ends_with('\n'))?;
+    record_pid(line).is_some_and(process_is_running).then(|| line.trim().to_owned())
+}
+
+/// The process id in a record `"… (pid N, since unix time T)"`.
+fn record_pid(line: &str) -> Option<u32> {
+    let (_, rest) = line.rsplit_once("(pid ")?;
+    rest.split(',').next()?.trim().parse().ok()
+}
+
+/// Whether a process with this id exists. Where `/proc` is not mounted the
+/// record is trusted.
+fn process_is_running(pid: u32) -> bool {
+    !Path::new("/proc/self").exists() || Path::new(&format!("/proc/{pid}")).exists()
 }
 
 #[cfg(test)]
@@ -92,5 +122,16 @@ mod tests {
         drop(first);
         let again = DirLock::acquire(dir.path(), "judder sweep b.json").unwrap();
         assert!(again.path().ends_with(LOCK_FILE));
+        drop(again);
+        assert_eq!(std::fs::read_to_string(dir.path().join(LOCK_FILE)).unwrap(), "");
+    }
+
+    #[test]
+    fn a_record_left_by_a_process_that_has_gone_is_not_reported() {
+        assert_eq!(record_pid("judder sweep a.json (pid 4242, since unix time 7)"), Some(4242));
+        assert_eq!(record_pid("no pid here"), None);
+        assert!(process_is_running(std::process::id()));
+        // Linux pids stay below 2^22 (pid_max); this one never runs.
+        assert!(!process_is_running(u32::MAX - 1));
     }
 }

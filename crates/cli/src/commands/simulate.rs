@@ -116,9 +116,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         .input();
     }
     if let Some(dir) = &args.out {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| anyhow::anyhow!("cannot create output directory {}: {e}", dir.display()))
-            .input()?;
+        super::create_output_dir(dir)?;
     }
     let outcome = simulate(args, &params, &config, &plan, hot_spots_max)?;
     if let Some(dir) = &args.out {
