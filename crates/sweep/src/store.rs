@@ -18,6 +18,12 @@ use crate::plan::{Plan, UnitId};
 /// Name of the checkpoint directory inside an output directory.
 pub const CHECKPOINT_DIR: &str = ".partial";
 
+/// Largest work counter (`WorkStats` field) a checkpoint may hold: merge
+/// adds them up over every unit of a map, at most 2^24 (a billion speeds
+/// in units of 64), and 2^39 × 2^24 fits in a u64. A real unit counts
+/// ~10^2 evaluations per cell over at most 640 000 cells.
+pub const MAX_UNIT_WORK: u64 = 1 << 39;
+
 /// A directory of unit checkpoints.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Store {
@@ -86,8 +92,11 @@ impl Store {
     /// The checkpoint of `unit` if it exists, is intact (its checksum), belongs
     /// to this plan's map (fingerprint) and has the unit's shape (index,
     /// cells, speeds, hot-spot numbers, roots in the σ region sorted by σ,
-    /// rates); None otherwise, so that the unit is recomputed. Never panics
-    /// on a damaged file.
+    /// rates), work counts that agree with its cells and stay below
+    /// [`MAX_UNIT_WORK`], and the row count and rows-block checksum of its
+    /// cells (the checksum covers `unit` only, and merge adds up `rows` and
+    /// copies a rows file whose SHA-256 matches); None otherwise, so that
+    /// the unit is recomputed. Never panics on a damaged file.
     pub fn load(&self, plan: &Plan, unit: UnitId) -> Option<Checkpoint> {
         let map = &plan.maps()[unit.map];
         let global = map.first_unit() + unit.index;
@@ -122,7 +131,31 @@ impl Store {
                         && result.rates.iter().flatten().all(|x| x.is_finite() && *x > 0.0)
                 }
             };
-        shape_ok.then_some(checkpoint)
+        let stats = &result.stats;
+        let work_ok = shape_ok
+            && stats.cells == result.cells.len() as u64
+            && [
+                stats.uncertified_cells,
+                stats.contour_refused_cells,
+                stats.count_mismatch_cells,
+                stats.depth_exceeded_cells,
+                stats.missing_thermal_roots,
+                stats.unlabelled_roots,
+                stats.unstable_mechanical_cells,
+                stats.newton_iterations,
+                stats.newton_evaluations,
+                stats.argument_principle_evaluations,
+                stats.contour_moves,
+                stats.subdivisions,
+            ]
+            .iter()
+            .all(|&count| count <= MAX_UNIT_WORK);
+        if !work_ok {
+            return None;
+        }
+        let (rows, count) = unit_rows(plan, unit, result);
+        (count == checkpoint.rows && judder_results::sha256_hex(&rows) == checkpoint.rows_sha256)
+            .then_some(checkpoint)
     }
 
     /// The rows block of a loaded unit: the file written with it when its

@@ -171,3 +171,49 @@ fn issue_10_results_are_verified_and_directories_locked() {
         judder_sweep::run_sweep(&def, &common::options(dir.path(), 1), &|_| {}).unwrap_err().to_string();
     assert!(err.contains("a test holding the directory"), "{err}");
 }
+
+/// Fuzzing (`scripts/fuzz.sh checkpoint`, finding 1): a checkpoint whose
+/// row count, rows-block checksum or work counts were edited, with its
+/// checksum recomputed (it covers the unit only), was loaded; merge then
+/// added the counts up unchecked (a u64 overflow, a panic in debug builds,
+/// and counts in summary.json that disagree with roots.csv) and copied a
+/// rows file whose SHA-256 the checkpoint named. Such a checkpoint is now
+/// recomputed.
+#[test]
+fn fuzz_checkpoint_rows_and_work_counts_are_checked() {
+    use judder_results::{Checkpoint, sha256_hex};
+    use judder_sweep::compute::compute_unit;
+    use judder_sweep::store::unit_rows;
+    use judder_sweep::{Plan, Store, UnitId};
+
+    let def =
+        sweep(r#"{"name": "fuzz", "speed_hz": {"values": [40, 41.39]}, "hot_spots": {"from": 9, "to": 10}}"#);
+    let plan = Plan::single(def);
+    let unit = UnitId { map: 0, index: 0 };
+    let result = compute_unit(&plan.maps()[0], unit).unwrap();
+    let (rows, count) = unit_rows(&plan, unit, &result);
+    let dir = tempfile::tempdir().unwrap();
+    let store = Store::in_dir(dir.path());
+    store.save(&plan, unit, &result, &rows, count).unwrap();
+    assert!(store.load(&plan, unit).is_some(), "an intact checkpoint loads");
+    let saved: Checkpoint =
+        serde_json::from_slice(&std::fs::read(store.checkpoint_path(0)).unwrap()).unwrap();
+    let forged_rows: &[u8] = b"40.0,9,anti-phase,0.5,9.0,1.0,1.0,true\n";
+    type Edit = fn(&mut Checkpoint, &[u8]);
+    let edits: [(&str, Edit); 5] = [
+        ("the row count", |c, _| c.rows = 0),
+        ("the row count, to u64::MAX", |c, _| c.rows = u64::MAX),
+        ("the cells of the work counts", |c, _| c.unit.stats.cells += 1),
+        ("a work count, to u64::MAX", |c, _| c.unit.stats.newton_iterations = u64::MAX),
+        ("the rows checksum, naming a forged rows file", |c, forged| c.rows_sha256 = sha256_hex(forged)),
+    ];
+    for (what, edit) in edits {
+        let mut checkpoint = saved.clone();
+        edit(&mut checkpoint, forged_rows);
+        checkpoint.checksum = sha256_hex(serde_json::to_string(&checkpoint.unit).unwrap().as_bytes());
+        assert!(checkpoint.intact());
+        std::fs::write(store.checkpoint_path(0), serde_json::to_string(&checkpoint).unwrap()).unwrap();
+        std::fs::write(store.rows_path(0), forged_rows).unwrap();
+        assert!(store.load(&plan, unit).is_none(), "{what} was trusted");
+    }
+}

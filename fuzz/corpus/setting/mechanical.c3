@@ -1,0 +1,1 @@
+mechanical.c3=8019.0

@@ -1,0 +1,1 @@
+mechanical.m2=0.22

@@ -1,0 +1,1 @@
+mechanical.m3=58.4

@@ -1,0 +1,1 @@
+mechanical.v=9.34e-10

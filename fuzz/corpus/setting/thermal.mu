@@ -1,0 +1,1 @@
+thermal.mu=0.3
