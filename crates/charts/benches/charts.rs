@@ -23,11 +23,8 @@ fn paper_results() -> (Option<tempfile::TempDir>, PathBuf) {
     let tmp = tempfile::tempdir().expect("a temporary directory");
     let sweep = common::SweepFixture {
         name: "paper-fig6".into(),
-        from_hz: 10.0,
-        to_hz: 100.0,
         step_hz: 0.01,
-        hot_spots: 1..=30,
-        ..common::SweepFixture::small()
+        ..common::SweepFixture::paper_like()
     };
     sweep.write(tmp.path());
     let dir = tmp.path().to_owned();
@@ -43,7 +40,7 @@ fn paper_sweep_charts(c: &mut Criterion) {
     });
     group.bench_function("read the results", |b| b.iter(|| Results::load(black_box(&dir)).unwrap()));
     let results = Results::load(&dir).unwrap();
-    for figure in figures(&results, &PlotOptions::default()) {
+    for figure in figures(&results, &PlotOptions::default()).unwrap() {
         for format in [Format::Svg, Format::Png] {
             group.bench_function(format!("{} {}", figure.name(), format.extension()), |b| {
                 b.iter(|| figure.render(black_box(format)).unwrap())

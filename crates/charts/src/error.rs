@@ -10,11 +10,20 @@ pub enum ChartError {
     Results(#[from] judder_results::ResultsError),
     /// The directory holds no results at all.
     #[error(
-        "{dir}: no results to plot (expected roots.csv of judder sweep, thermal.csv of judder thermal or waveform.csv of judder simulate)"
+        "{dir}: no results to plot (expected roots.csv of judder sweep, thermal.csv of judder thermal, waveform.csv of judder simulate or study.json of a study)"
     )]
     NoResults {
         /// The directory.
         dir: PathBuf,
+    },
+    /// The options do not fit the results (km/h without a vehicle, a set
+    /// of a directory that is no study, a set the study lacks).
+    #[error("{dir}: {message}")]
+    Options {
+        /// The results directory.
+        dir: PathBuf,
+        /// What does not fit, and what would.
+        message: String,
     },
     /// Drawing a chart failed.
     #[error("drawing {chart}: {message}")]
@@ -35,7 +44,7 @@ impl ChartError {
     pub fn is_input(&self) -> bool {
         match self {
             ChartError::Results(e) => e.is_input(),
-            ChartError::NoResults { .. } => true,
+            ChartError::NoResults { .. } | ChartError::Options { .. } => true,
             ChartError::Draw { .. } | ChartError::Write(_) => false,
         }
     }

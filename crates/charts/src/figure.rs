@@ -10,6 +10,7 @@ use plotters::prelude::{
 use crate::ChartError;
 use crate::figures::Kind;
 use crate::raster::Raster;
+use crate::tips::{Tip, Tips};
 
 /// Output format of a chart.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -47,7 +48,7 @@ impl Size {
 
 /// One chart: what it shows, and how to draw it.
 pub struct Figure<'a> {
-    pub(crate) name: &'static str,
+    pub(crate) name: String,
     pub(crate) title: String,
     pub(crate) caption: String,
     pub(crate) size: Size,
@@ -55,9 +56,11 @@ pub struct Figure<'a> {
 }
 
 impl Figure<'_> {
-    /// Stable file name without extension, e.g. `fig6-growth`.
+    /// Stable file name without extension, e.g. `fig6-growth`, suffixed by
+    /// a branch selection (`fig6-growth-anti-phase`), so that variants
+    /// never overwrite each other.
     pub fn name(&self) -> &str {
-        self.name
+        &self.name
     }
 
     /// Title drawn above the chart.
@@ -81,28 +84,38 @@ impl Figure<'_> {
         self
     }
 
-    /// Renders the chart: SVG text or PNG bytes.
+    /// Renders the chart: SVG text (with a `<title>` tooltip on each
+    /// meaningful mark) or PNG bytes.
     pub fn render(&self, format: Format) -> Result<Vec<u8>, ChartError> {
+        self.render_with_tips(format).map(|(bytes, _)| bytes)
+    }
+
+    /// Renders the chart, and returns the tooltips of its marks (px of the
+    /// chart), for the report's image maps.
+    pub(crate) fn render_with_tips(&self, format: Format) -> Result<(Vec<u8>, Vec<Tip>), ChartError> {
         if !crate::font::register() {
             return Err(self.error("the embedded font cannot be parsed".to_owned()));
         }
         let dims = (self.size.width, self.size.height);
+        let mut tips = Tips::default();
         match format {
             Format::Svg => {
                 let mut text = String::new();
                 {
                     let root = SVGBackend::with_string(&mut text, dims).into_drawing_area();
-                    self.draw_on(&root)?;
+                    self.draw_on(&root, &mut tips)?;
                 }
-                Ok(text.into_bytes())
+                let tips = tips.into_vec();
+                Ok((crate::tips::into_svg(text, &tips).into_bytes(), tips))
             }
             Format::Png => {
                 let mut pixels = vec![0u8; 3 * dims.0 as usize * dims.1 as usize];
                 {
                     let root = Raster(BitMapBackend::with_buffer(&mut pixels, dims)).into_drawing_area();
-                    self.draw_on(&root)?;
+                    self.draw_on(&root, &mut tips)?;
                 }
-                encode_png(&pixels, dims).map_err(|e| self.error(format!("PNG encoding: {e}")))
+                let png = encode_png(&pixels, dims).map_err(|e| self.error(format!("PNG encoding: {e}")))?;
+                Ok((png, tips.into_vec()))
             }
         }
     }
@@ -116,15 +129,19 @@ impl Figure<'_> {
         Ok(path)
     }
 
-    fn draw_on<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), ChartError> {
+    fn draw_on<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        tips: &mut Tips,
+    ) -> Result<(), ChartError> {
         self.kind
-            .draw(root, &self.title)
+            .draw(root, &self.title, tips)
             .and_then(|()| root.present().map_err(DrawError::from))
             .map_err(|e| self.error(e.0))
     }
 
     fn error(&self, message: String) -> ChartError {
-        ChartError::Draw { chart: self.name.to_owned(), message }
+        ChartError::Draw { chart: self.name.clone(), message }
     }
 }
 

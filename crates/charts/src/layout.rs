@@ -84,12 +84,43 @@ impl Placer {
 
     /// The first candidate that fits, now taken; None if none does.
     pub fn place(&mut self, candidates: impl IntoIterator<Item = Rect>) -> Option<Rect> {
+        self.place_if(candidates, |_| true)
+    }
+
+    /// The first candidate that fits and that `accept` accepts, now taken.
+    pub fn place_if(
+        &mut self,
+        candidates: impl IntoIterator<Item = Rect>,
+        accept: impl Fn(&Rect) -> bool,
+    ) -> Option<Rect> {
         let found = candidates
             .into_iter()
-            .find(|c| c.inside(&self.bounds) && !self.taken.iter().any(|t| t.overlaps(c)))?;
+            .find(|c| c.inside(&self.bounds) && !self.taken.iter().any(|t| t.overlaps(c)) && accept(c))?;
         self.taken.push(found);
         Some(found)
     }
+}
+
+impl Rect {
+    /// Squared distance from the rectangle to the point (x, y), px² (0
+    /// inside).
+    pub fn distance2(&self, (x, y): (i32, i32)) -> i64 {
+        let dx = i64::from((self.x - x).max(x - (self.x + self.w)).max(0));
+        let dy = i64::from((self.y - y).max(y - (self.y + self.h)).max(0));
+        dx * dx + dy * dy
+    }
+
+    /// The point of the rectangle's edge nearest to (x, y), px.
+    pub fn nearest(&self, (x, y): (i32, i32)) -> (i32, i32) {
+        (x.clamp(self.x, self.x + self.w), y.clamp(self.y, self.y + self.h))
+    }
+}
+
+/// Candidate boxes of size `w` × `h` for a label of the point (x, y) at
+/// growing distances (`gap` and further), so that a label finds a place
+/// near its own point before a far one.
+pub(crate) fn rings(x: i32, y: i32, w: i32, h: i32, gap: i32) -> Vec<Rect> {
+    [1, 2, 4, 7].into_iter().flat_map(|k| around(x, y, w, h, gap * k)).collect()
 }
 
 /// Candidate boxes of size `w` × `h` for a label of the point (x, y), `gap`
@@ -131,6 +162,15 @@ mod tests {
     fn thinning_a_sparse_series_keeps_every_point() {
         let points = [(0.0, 1.0), (1.0, 2.0), (2.0, 0.5)];
         assert_eq!(thin(&points, |x| (10.0 * x) as i32), points);
+    }
+
+    #[test]
+    fn distances_to_rectangles() {
+        let r = Rect { x: 10, y: 10, w: 20, h: 10 };
+        assert_eq!(r.distance2((15, 15)), 0);
+        assert_eq!(r.distance2((0, 15)), 100);
+        assert_eq!(r.distance2((33, 24)), 9 + 16);
+        assert_eq!(r.nearest((0, 0)), (10, 10));
     }
 
     #[test]

@@ -3,8 +3,10 @@
 //!
 //! [`Results::load`] reads a results directory: a sweep (roots.csv,
 //! bands.json, summary.json, rates.csv), a thermal run (thermal.csv,
-//! revolutions.csv) and a simulation (waveform.csv, spectrum.csv,
-//! profile.csv, hotspots.csv, simulation.json), whichever are there.
+//! revolutions.csv, thermal.json) and a simulation (waveform.csv,
+//! spectrum.csv, profile.csv, hotspots.csv, simulation.json), whichever are
+//! there, or a parameter study (study.json, study.csv, worst.csv and each
+//! set's bands).
 //! [`figures`] lists every [`Figure`] those results allow; a figure renders
 //! itself as SVG or PNG ([`Figure::render`]). [`plot_directory`] writes them
 //! all into `DIR/charts/`, [`write_report`] assembles `DIR/report.html`.
@@ -16,8 +18,10 @@
 //! files and writes charts and reports (atomically, through
 //! [`judder_io::atomic_write`]); it computes nothing but what it draws.
 //!
-//! Units are those of the result files (Hz, 1/s, K, m, s); axis labels state
-//! them.
+//! Units are those of the result files (Hz, 1/s, K, m, s) but for speeds,
+//! which [`PlotOptions::speed_unit`] shows in Hz, rpm or km/h; axis labels
+//! state them. SVG charts carry `<title>` tooltips on their meaningful
+//! marks (peaks, map runs, root-locus points).
 
 mod data;
 mod error;
@@ -29,12 +33,12 @@ mod plot;
 mod raster;
 mod report;
 mod style;
+mod tips;
 
-pub use data::{Results, Series, SimData, SweepData, ThermalData};
+pub use data::{Results, Series, SetData, SimData, StudyAxis, StudyData, SweepData, ThermalData, Verdict};
 pub use error::ChartError;
 pub use figure::{Figure, Format, Size};
 pub use figures::{Branches, PlotOptions, figures};
 pub use font::FONT_FAMILY;
 pub use plot::{PlotOutcome, plot_directory};
 pub use report::{ImageFormat, ReportOptions, render_report, write_report};
-pub use style::hot_spot_colour;

@@ -4,8 +4,7 @@
 mod common;
 
 use judder_charts::{
-    Branches, ChartError, Figure, Format, PlotOptions, Results, Size, figures, hot_spot_colour,
-    plot_directory,
+    Branches, ChartError, Figure, Format, PlotOptions, Results, Size, figures, plot_directory,
 };
 
 use common::{SweepFixture, png_size, rerecord, sim_into, thermal_into};
@@ -25,11 +24,15 @@ fn svg_of(figure: &Figure) -> String {
     String::from_utf8(figure.render(Format::Svg).unwrap()).unwrap()
 }
 
+fn all(results: &Results) -> Vec<Figure<'_>> {
+    figures(results, &PlotOptions::default()).unwrap()
+}
+
 #[test]
 fn every_chart_is_well_formed_svg_and_a_png_of_its_size() {
     let dir = everything();
     let results = Results::load(dir.path()).unwrap();
-    let figures = figures(&results, &PlotOptions::default());
+    let figures = all(&results);
     let names: Vec<&str> = figures.iter().map(Figure::name).collect();
     assert_eq!(
         names,
@@ -38,6 +41,7 @@ fn every_chart_is_well_formed_svg_and_a_png_of_its_size() {
             "stability-map",
             "stability-map-anti-phase",
             "campbell",
+            "root-locus",
             "sweep-rates",
             "fig2-surface-temperature",
             "fig3-mean-temperature",
@@ -68,6 +72,7 @@ fn every_chart_is_well_formed_svg_and_a_png_of_its_size() {
         assert!(!figure.caption().is_empty());
         for text in [figure.title(), figure.caption()] {
             assert!(!text.contains(['{', '}']), "{}: template not filled: {text}", figure.name());
+            assert!(!text.contains("  "), "{}: a gap in {text}", figure.name());
         }
 
         let png = figure.render(Format::Png).unwrap();
@@ -78,7 +83,7 @@ fn every_chart_is_well_formed_svg_and_a_png_of_its_size() {
 }
 
 fn figures_of<'a>(results: &'a Results, name: &str) -> Figure<'a> {
-    figures(results, &PlotOptions::default()).into_iter().find(|f| f.name() == name).unwrap()
+    all(results).into_iter().find(|f| f.name() == name).unwrap_or_else(|| panic!("no figure {name}"))
 }
 
 /// The polylines of an SVG, as (stroke colour, stroke width, points).
@@ -97,38 +102,35 @@ fn polylines(svg: &str) -> Vec<(String, String, usize)> {
         .collect()
 }
 
-fn hex(n: u32, range: (u32, u32)) -> String {
-    let c = hot_spot_colour(n, range);
-    format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2)
-}
-
 #[test]
 fn fig6_draws_one_curve_per_hot_spot_number() {
     let dir = tempfile::tempdir().unwrap();
     SweepFixture::small().write(dir.path());
     let results = Results::load(dir.path()).unwrap();
-    let range = results.sweep.as_ref().unwrap().hot_spot_range();
-    assert_eq!(range, (9, 11));
+    assert_eq!(results.sweep.as_ref().unwrap().hot_spot_range(), (9, 11));
     let options = PlotOptions { branches: Branches::AntiPhase, ..PlotOptions::default() };
-    let svg = svg_of(&figures(&results, &options)[0]);
+    let svg = svg_of(&figures(&results, &options).unwrap()[0]);
+    // Three hot-spot numbers: each in its own colour, one polyline through
+    // all 101 speeds of the grid.
     let lines = polylines(&svg);
-    for n in 9..=11 {
-        let curves: Vec<usize> = lines.iter().filter(|(c, ..)| *c == hex(n, range)).map(|l| l.2).collect();
-        // One polyline through all 101 speeds of the grid.
-        assert_eq!(curves, [101], "n = {n}: polylines in its colour");
-    }
+    let curves: Vec<&(String, String, usize)> = lines.iter().filter(|l| l.2 == 101).collect();
+    assert_eq!(curves.len(), 3, "{curves:?}");
+    let mut colours: Vec<&str> = curves.iter().map(|l| l.0.as_str()).collect();
+    colours.sort_unstable();
+    colours.dedup();
+    assert_eq!(colours.len(), 3, "one colour per n");
     // Both branches: the in-phase curves are dashed, many short polylines
-    // of the same colour next to the one solid anti-phase curve.
-    let svg = svg_of(&figures(&results, &PlotOptions::default())[0]);
+    // in the colour of each solid anti-phase curve.
+    let svg = svg_of(&figures_of(&results, "fig6-growth"));
     let lines = polylines(&svg);
-    for n in 9..=11 {
-        let solid = lines.iter().filter(|(c, _, points)| *c == hex(n, range) && *points == 101).count();
-        let dashes = lines.iter().filter(|(c, _, points)| *c == hex(n, range) && *points < 10).count();
-        assert_eq!(solid, 1, "n = {n}");
-        assert!(dashes > 10, "n = {n}: {dashes} dashes");
+    for colour in colours {
+        let solid = lines.iter().filter(|(c, _, points)| c == colour && *points == 101).count();
+        let dashes = lines.iter().filter(|(c, _, points)| c == colour && *points < 10).count();
+        assert_eq!(solid, 1, "{colour}");
+        assert!(dashes > 10, "{colour}: {dashes} dashes");
     }
     // The n = 10 peak at 41.39 Hz is labelled with its judder frequency.
-    assert!(svg.contains("n=10 · 414.1 Hz"), "peak label");
+    assert!(svg.contains("n = 10 · 414.1 Hz"), "peak label");
 }
 
 #[test]
@@ -144,6 +146,7 @@ fn the_stability_map_draws_the_zero_contour_of_the_anti_phase_roots() {
     let contour = polylines(&svg).iter().filter(|(c, w, _)| c == "#202020" && w == "2").count();
     assert!(contour > 0, "no σ = 0 boundary");
     assert!(svg.contains(">\nσ = 0\n<"), "no legend for the boundary");
+    assert!(map.caption().contains("The black line is σ = 0"), "{}", map.caption());
 }
 
 #[test]
@@ -151,9 +154,7 @@ fn charts_are_deterministic() {
     let dir = everything();
     let a = Results::load(dir.path()).unwrap();
     let b = Results::load(dir.path()).unwrap();
-    for (fa, fb) in
-        figures(&a, &PlotOptions::default()).iter().zip(figures(&b, &PlotOptions::default()).iter())
-    {
+    for (fa, fb) in all(&a).iter().zip(all(&b).iter()) {
         assert_eq!(fa.render(Format::Svg).unwrap(), fb.render(Format::Svg).unwrap(), "{}", fa.name());
         assert_eq!(fa.render(Format::Png).unwrap(), fb.render(Format::Png).unwrap(), "{}", fa.name());
     }
@@ -165,11 +166,11 @@ fn plot_directory_writes_every_chart_in_each_format() {
     let options = PlotOptions { formats: vec![Format::Png], ..PlotOptions::default() };
     let outcome = plot_directory(dir.path(), &options).unwrap();
     assert_eq!(outcome.charts_dir, dir.path().join("charts"));
-    assert_eq!(outcome.written.len(), 13);
+    assert_eq!(outcome.written.len(), 14);
     assert!(outcome.written.iter().all(|p| p.extension().unwrap() == "png" && p.exists()));
     let first = std::fs::read(&outcome.written[0]).unwrap();
     let again = plot_directory(dir.path(), &PlotOptions::default()).unwrap();
-    assert_eq!(again.written.len(), 26);
+    assert_eq!(again.written.len(), 28);
     assert_eq!(std::fs::read(dir.path().join("charts/fig6-growth.png")).unwrap(), first);
     let leftovers = std::fs::read_dir(&outcome.charts_dir)
         .unwrap()
@@ -276,15 +277,19 @@ fn uncertified_cells_are_drawn_grey_with_a_key_entry() {
 
     // The map: grey cells and the key entry; none in a certified sweep.
     for name in ["stability-map", "stability-map-anti-phase"] {
-        let svg = svg_of(&figures_of(&results, name));
+        let figure = figures_of(&results, name);
+        let svg = svg_of(&figure);
         let grey = format!("fill=\"{GREY}\"");
         assert!(svg.to_uppercase().contains(&grey.to_uppercase()), "{name}: no grey cell");
         assert!(svg.contains(">\nnot certified\n<"), "{name}: no key entry");
-        let svg = svg_of(&figures_of(&certified, name));
+        assert!(figure.caption().contains("could not be certified"), "{name}: {}", figure.caption());
+        let figure = figures_of(&certified, name);
+        let svg = svg_of(&figure);
         assert!(
             !svg.to_uppercase().contains(&grey.to_uppercase()) && !svg.contains("not certified"),
             "{name}"
         );
+        assert!(!figure.caption().contains("could not be certified"), "{name}: {}", figure.caption());
     }
     // Fig. 6: a hollow grey marker per uncertified root (both branches of
     // each cell) plus the key's, and the n = 10 curve broken around them.
@@ -292,11 +297,14 @@ fn uncertified_cells_are_drawn_grey_with_a_key_entry() {
     assert_eq!(hollow_circles(&svg, GREY), 2 * uncertified_cells().len() + 1);
     assert!(svg.contains(">\nnot certified\n<"));
     let anti_phase = PlotOptions { branches: Branches::AntiPhase, ..PlotOptions::default() };
-    let anti_phase_svg = svg_of(&figures(&results, &anti_phase)[0]);
-    let curves = polylines(&anti_phase_svg);
-    let anti_phase_10: Vec<usize> =
-        curves.iter().filter(|(c, ..)| *c == hex(10, (9, 11))).map(|l| l.2).collect();
-    assert_eq!(anti_phase_10, [40, 55], "the n = 10 curve around its uncertified cells");
+    let anti_phase_svg = svg_of(&figures(&results, &anti_phase).unwrap()[0]);
+    let mut runs: Vec<usize> = polylines(&anti_phase_svg).iter().map(|l| l.2).filter(|&p| p > 20).collect();
+    runs.sort_unstable();
+    // n = 9 and n = 11 around theirs, n = 10 in 40 and 55 speeds.
+    assert!(
+        runs.contains(&40) && runs.contains(&55),
+        "the n = 10 curve around its uncertified cells: {runs:?}"
+    );
     let svg = svg_of(&figures_of(&certified, "fig6-growth"));
     assert_eq!(hollow_circles(&svg, GREY), 0);
     assert!(!svg.contains("not certified"));
@@ -308,31 +316,48 @@ fn uncertified_cells_are_drawn_grey_with_a_key_entry() {
 }
 
 #[test]
-fn the_sweep_fixture_is_consistent() {
-    // The bands of the fixture agree with its rows, so the charts' tests
+fn the_sweep_fixtures_are_consistent() {
+    // The bands of the fixtures agree with their rows, so the charts' tests
     // check the charts against what a sweep would write.
-    let sweep = SweepFixture::small();
-    let rows = sweep.rows();
-    assert_eq!(rows.len(), 101 * 3 * 2);
-    for band in sweep.bands() {
-        let series = rows.iter().filter(|r| r.hot_spots == band.hot_spots && r.branch.name() == band.branch);
-        for row in series {
-            let inside = band.unstable.iter().any(|i| {
-                i.from_hz.is_none_or(|f| row.speed_hz > f) && i.to_hz.is_none_or(|t| row.speed_hz < t)
-            });
-            assert_eq!(
-                inside,
-                row.growth_per_s > 0.0,
-                "n = {} {} at {} Hz",
-                band.hot_spots,
-                band.branch,
-                row.speed_hz
-            );
+    for sweep in [SweepFixture::small(), SweepFixture::paper_like()] {
+        let rows = sweep.rows();
+        for band in sweep.bands().iter().filter(|b| b.branch != "rightmost") {
+            let series =
+                rows.iter().filter(|r| r.hot_spots == band.hot_spots && r.branch.name() == band.branch);
+            for row in series {
+                let inside = band.unstable.iter().any(|i| {
+                    i.from_hz.is_none_or(|f| row.speed_hz > f) && i.to_hz.is_none_or(|t| row.speed_hz < t)
+                });
+                assert_eq!(
+                    inside,
+                    row.growth_per_s > 0.0,
+                    "{}: n = {} {} at {} Hz",
+                    sweep.name,
+                    band.hot_spots,
+                    band.branch,
+                    row.speed_hz
+                );
+            }
         }
     }
+    let sweep = SweepFixture::small();
+    assert_eq!(sweep.rows().len(), 101 * 3 * 2);
     let n10 = sweep.bands().into_iter().find(|b| b.hot_spots == 10 && b.branch == "anti-phase").unwrap();
     let peak = n10.peak.unwrap();
     assert_eq!(n10.peaks, [peak]);
     assert!((peak.speed_hz - 41.39).abs() < 1e-3 && (peak.frequency_hz - 414.14).abs() < 1e-6, "{peak:?}");
     assert!(n10.unstable.len() == 1 && n10.unstable[0].to_hz.is_none());
+    // The paper-like sweep: n = 5 anti-phase peaks highest, 3.33 1/s near
+    // 82.8 Hz, as the paper sweep does (3.33 1/s at 82.79 Hz).
+    let paper = SweepFixture::paper_like();
+    let top = paper
+        .bands()
+        .into_iter()
+        .filter(|b| b.branch != "rightmost")
+        .max_by(|a, b| a.peak.unwrap().growth_per_s.total_cmp(&b.peak.unwrap().growth_per_s))
+        .unwrap();
+    let peak = top.peak.unwrap();
+    assert_eq!((top.hot_spots, top.branch.as_str()), (5, "anti-phase"));
+    assert!((peak.growth_per_s - 3.33).abs() < 0.02 && (peak.speed_hz - 82.8).abs() < 0.5, "{peak:?}");
+    assert!(paper.rows().iter().any(|r| r.branch == judder_model::Branch::Mechanical));
 }

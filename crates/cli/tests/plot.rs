@@ -34,7 +34,7 @@ fn sweep_plot_draws_the_sweep_charts_and_report_assembles_them() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
     let stdout = ok(&["sweep", s(&small_sweep(dir.path())), "--out", s(&out), "--plot"]);
-    assert!(stdout.contains("wrote 4 charts (8 files)"), "{stdout}");
+    assert!(stdout.contains("wrote 5 charts (10 files)"), "{stdout}");
     assert_eq!(
         names(&out.join("charts")),
         [
@@ -42,6 +42,8 @@ fn sweep_plot_draws_the_sweep_charts_and_report_assembles_them() {
             "campbell.svg",
             "fig6-growth.png",
             "fig6-growth.svg",
+            "root-locus.png",
+            "root-locus.svg",
             "stability-map-anti-phase.png",
             "stability-map-anti-phase.svg",
             "stability-map.png",
@@ -69,7 +71,7 @@ fn sweep_plot_draws_the_sweep_charts_and_report_assembles_them() {
         assert!(html.contains(&marker), "{marker}");
     }
     assert!(html.contains(&format!("judder {}", env!("CARGO_PKG_VERSION"))));
-    assert_eq!(html.matches("data:image/png;base64,").count(), 4);
+    assert_eq!(html.matches("data:image/png;base64,").count(), 5);
 }
 
 #[test]

@@ -1,21 +1,27 @@
 //! Reading the result files of a directory, through `judder-results`.
 
 mod sim;
+mod study;
 mod sweep;
 mod thermal;
 
 use std::path::{Path, PathBuf};
 
-use judder_results::{ROOTS_CSV, ResultsError, SIMULATION_JSON, THERMAL_CSV, WAVEFORM_CSV};
+use judder_model::Vehicle;
+use judder_results::{
+    ROOTS_CSV, ResultsError, SIMULATION_JSON, STUDY_JSON, SpeedScale, SpeedUnit, THERMAL_CSV, WAVEFORM_CSV,
+};
 pub use sim::SimData;
-pub use sweep::{Series, SweepData};
+pub(crate) use study::set_dir;
+pub use study::{SetData, StudyAxis, StudyData};
+pub use sweep::{Series, SweepData, Verdict};
 pub use thermal::ThermalData;
 
 use crate::ChartError;
 
 /// The results found in one directory: any of a sweep, a thermal run and a
 /// simulation (each command writes its own files, so one directory may hold
-/// several).
+/// several), or a parameter study.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Results {
     /// The directory.
@@ -26,6 +32,8 @@ pub struct Results {
     pub thermal: Option<ThermalData>,
     /// A simulation's results (waveform.csv and its companions).
     pub sim: Option<SimData>,
+    /// A parameter study's results (study.json and its companions).
+    pub study: Option<StudyData>,
 }
 
 impl Results {
@@ -50,10 +58,33 @@ impl Results {
         let sweep = if present(ROOTS_CSV) { Some(SweepData::load(dir)?) } else { None };
         let thermal = if present(THERMAL_CSV) { Some(ThermalData::load(dir)?) } else { None };
         let sim = if present(WAVEFORM_CSV) { Some(SimData::load(dir)?) } else { None };
-        if sweep.is_none() && thermal.is_none() && sim.is_none() {
+        let study = if present(STUDY_JSON) { Some(StudyData::load(dir)?) } else { None };
+        if sweep.is_none() && thermal.is_none() && sim.is_none() && study.is_none() {
             return Err(ChartError::NoResults { dir: dir.to_owned() });
         }
-        Ok(Self { dir: dir.to_owned(), sweep, thermal, sim })
+        Ok(Self { dir: dir.to_owned(), sweep, thermal, sim, study })
+    }
+
+    /// The vehicle of the results (rolling radius, for road speeds): the
+    /// sweep's, else the thermal run's or the simulation's parameters', else
+    /// a study's first set's.
+    pub fn vehicle(&self) -> Option<Vehicle> {
+        let sweep = self.sweep.as_ref().and_then(|s| s.vehicle);
+        let thermal = || self.thermal.as_ref().and_then(|t| t.doc.as_ref()).and_then(|d| d.params.vehicle());
+        let sim = || self.sim.as_ref().and_then(|s| s.summary.params.vehicle());
+        let study = || {
+            let first = self.study.as_ref().and_then(|s| s.sets.first());
+            first.and_then(|set| set.summary.vehicle.as_ref().map(|v| v.0))
+        };
+        sweep.or_else(thermal).or_else(sim).or_else(study)
+    }
+
+    /// The scale that shows this directory's speeds in `unit`; km/h needs
+    /// a vehicle ([`Self::vehicle`]), else an input error naming the
+    /// directory.
+    pub fn speed_scale(&self, unit: SpeedUnit) -> Result<SpeedScale, ChartError> {
+        SpeedScale::new(unit, self.vehicle())
+            .map_err(|reason| ChartError::Options { dir: self.dir.clone(), message: reason })
     }
 }
 

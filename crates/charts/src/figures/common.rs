@@ -15,6 +15,9 @@ use crate::style::{GRID, INK, PAIR, Theme};
 /// A drawing area in pixels.
 pub(crate) type Area<DB> = DrawingArea<DB, Shift>;
 
+/// A 2-D chart on the axes `X`, `Y` (linear or log coordinates).
+pub(crate) type Chart<'a, DB, X, Y> = ChartContext<'a, DB, Cartesian2d<X, Y>>;
+
 /// A 2-D chart on linear axes.
 pub(crate) type LinearChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
@@ -36,19 +39,6 @@ pub(crate) fn padded((lo, hi): (f64, f64), below: f64, above: f64) -> Range<f64>
         let d = if lo != 0.0 { 0.01 * lo.abs() } else { 1.0 };
         (lo - d)..(hi + d)
     }
-}
-
-/// Factor and unit name to show lengths of magnitude up to `max_m` metres
-/// with at most three integer digits: (1e6, "µm") for 2.5e-5 m.
-pub(crate) fn length_unit(max_m: f64) -> (f64, &'static str) {
-    const UNITS: [(f64, &str); 6] =
-        [(1.0, "m"), (1e3, "mm"), (1e6, "µm"), (1e9, "nm"), (1e12, "pm"), (1e15, "fm")];
-    for (factor, name) in UNITS {
-        if max_m * factor >= 1.0 {
-            return (factor, name);
-        }
-    }
-    UNITS[UNITS.len() - 1]
 }
 
 /// One line of a line chart, in data coordinates.
@@ -84,6 +74,8 @@ pub(crate) struct Panel<'s> {
     right_margin_px: Option<f64>,
     grid: bool,
     y_ticks: Option<usize>,
+    x_labels: bool,
+    y_labels: bool,
     y_format: fn(&f64) -> String,
 }
 
@@ -100,6 +92,8 @@ impl<'s> Panel<'s> {
             right_margin_px: None,
             grid: true,
             y_ticks: None,
+            x_labels: true,
+            y_labels: true,
             y_format: tick,
         }
     }
@@ -147,15 +141,28 @@ impl<'s> Panel<'s> {
         self
     }
 
-    /// Draws the panel's axes over `x` and `y` (a range, or a log range) in
-    /// `area`; returns the chart to draw on.
-    pub fn draw<'a, DB: DrawingBackend + 'a, Y: AsRangedCoord<Value = f64>>(
+    /// No x tick labels (the caller labels the values that matter).
+    pub fn no_x_labels(mut self) -> Self {
+        self.x_labels = false;
+        self
+    }
+
+    /// No y tick labels (the caller labels the values that matter).
+    pub fn no_y_labels(mut self) -> Self {
+        self.y_labels = false;
+        self
+    }
+
+    /// Draws the panel's axes over `x` and `y` (each a range, or a log
+    /// range) in `area`; returns the chart to draw on.
+    pub fn draw<'a, DB: DrawingBackend + 'a, X: AsRangedCoord<Value = f64>, Y: AsRangedCoord<Value = f64>>(
         &self,
         area: &'a DrawingArea<DB, Shift>,
-        x: Range<f64>,
+        x: X,
         y: Y,
-    ) -> Result<ChartContext<'a, DB, Cartesian2d<RangedCoordf64, Y::CoordDescType>>, DrawError>
+    ) -> Result<Chart<'a, DB, X::CoordDescType, Y::CoordDescType>, DrawError>
     where
+        X::CoordDescType: ValueFormatter<f64>,
         Y::CoordDescType: ValueFormatter<f64>,
     {
         let theme = self.theme;
@@ -186,6 +193,13 @@ impl<'s> Panel<'s> {
         }
         if let Some(count) = self.y_ticks {
             mesh.y_labels(count);
+        }
+        // A log axis draws its key points whatever the count: blank them.
+        if !self.x_labels {
+            mesh.x_labels(0).x_label_formatter(&no_tick);
+        }
+        if !self.y_labels {
+            mesh.y_labels(0).y_label_formatter(&no_tick);
         }
         mesh.draw()?;
         Ok(chart)
@@ -259,6 +273,27 @@ pub(crate) fn tick(v: &f64) -> String {
         "-0" => "0".to_owned(),
         t => t.replace('-', "−"),
     }
+}
+
+/// No tick label.
+fn no_tick(_: &f64) -> String {
+    String::new()
+}
+
+/// The factor and axis-label suffix that show values up to `max` with at
+/// most four integer digits: (1e-3, " (×10³)") for 3.2e5, (1, "") below 1e4.
+pub(crate) fn display_power(max: f64) -> (f64, String) {
+    if !(max.is_finite() && max >= 1e4) {
+        return (1.0, String::new());
+    }
+    let e = 3 * (max.log10() / 3.0).floor() as i32;
+    (10f64.powi(-e), format!(" (×{})", power_of_ten(&10f64.powi(e))))
+}
+
+/// A tick label of a parameter axis: the value in engineering notation,
+/// three significant digits (`6.71e6`, `0.5`).
+pub(crate) fn eng_tick(v: &f64) -> String {
+    judder_results::format::engineering(*v, 3).replace('-', "−")
 }
 
 /// A log-axis tick label: 10⁻⁷, or 2·10⁻⁷ between the powers.
@@ -425,14 +460,10 @@ mod tests {
         assert_eq!(power_of_ten(&1e-7), "10⁻⁷");
         assert_eq!(power_of_ten(&1000.0), "10³");
         assert_eq!(power_of_ten(&2e-7), "2·10⁻⁷");
+        assert_eq!(display_power(3.2e5), (1e-3, " (×10³)".to_owned()));
+        assert_eq!(display_power(9000.0), (1.0, String::new()));
+        assert_eq!(eng_tick(&6.708e6), "6.71e6");
         assert_eq!(nice_end(9.99999), 10.0);
         assert_eq!(nice_end(9.5), 9.5);
-    }
-
-    #[test]
-    fn length_units() {
-        assert_eq!(length_unit(2.5e-5), (1e6, "µm"));
-        assert_eq!(length_unit(0.3), (1e3, "mm"));
-        assert_eq!(length_unit(3.0), (1.0, "m"));
     }
 }

@@ -6,14 +6,34 @@ use plotters::prelude::*;
 
 use judder_results::WaveformRow;
 
+use judder_results::format::engineering;
+
 use super::common::{
-    Area, Line, Panel, blank, colour_bar, draw_line, extent, legend, length_unit, nice_end, padded,
+    Area, Line, Panel, blank, colour_bar, display_power, draw_line, extent, legend, nice_end, padded,
     power_of_ten, reference_line, titled,
 };
 use crate::SimData;
 use crate::figure::DrawResult;
 use crate::layout::thin;
 use crate::style::{INK, PAIR, sequential_colour};
+use crate::tips::Tips;
+
+/// The unit of Figs. 7 and 8: the initial knock x1(0), m (1 when the run
+/// records none), so that amplitudes read as multiples of it.
+fn knock(data: &SimData) -> f64 {
+    let x0 = data.summary.initial_x1_m;
+    if x0.is_finite() && x0 != 0.0 { x0.abs() } else { 1.0 }
+}
+
+/// x1(0) for people: `1 µm`.
+pub(crate) fn initial_text(data: &SimData) -> String {
+    let x0 = data.summary.initial_x1_m.abs();
+    if x0 > 0.0 && x0 < 1e-3 {
+        format!("{} µm", engineering(1e6 * x0, 4))
+    } else {
+        format!("{} m", engineering(x0, 4))
+    }
+}
 
 /// The largest |x1| of each revolution, at the time it occurs: the envelope
 /// of the waveform.
@@ -52,38 +72,42 @@ pub(crate) fn waveform<DB: DrawingBackend>(root: &Area<DB>, title: &str, data: &
     let rows = &data.waveform;
     let env = envelope(rows, s.speed_hz);
     let peak = env.iter().map(|p| p.1).fold(0.0, f64::max);
-    let (factor, unit) = length_unit(peak);
+    // Both panels in units of the initial knock x1(0); the linear panel in
+    // thousands (or millions) of it when it grows that far.
+    let factor = 1.0 / knock(data);
+    let (shown, power) = display_power(factor * peak);
     let t = (rows[0].t_s, nice_end(rows[rows.len() - 1].t_s));
     let lines = [
         Line {
             label: "x1".into(),
-            points: rows.iter().map(|r| (r.t_s, factor * r.x1_m)).collect(),
+            points: rows.iter().map(|r| (r.t_s, shown * factor * r.x1_m)).collect(),
             colour: PAIR[0],
             dashed: false,
         },
         Line {
             label: "envelope ±max|x1| per revolution".into(),
-            points: env.iter().map(|&(t, m)| (t, factor * m)).collect(),
+            points: env.iter().map(|&(t, m)| (t, shown * factor * m)).collect(),
             colour: INK,
             dashed: false,
         },
         Line {
             label: String::new(),
-            points: env.iter().map(|&(t, m)| (t, -factor * m)).collect(),
+            points: env.iter().map(|&(t, m)| (t, -shown * factor * m)).collect(),
             colour: INK,
             dashed: false,
         },
     ];
-    let y_desc = format!("x1 ({unit})");
-    let y = padded((-factor * peak, factor * peak), 0.05, 0.05);
+    let y_desc = format!("x1 / x1(0){power}, x1(0) = {}", initial_text(data));
+    let y = padded((-shown * factor * peak, shown * factor * peak), 0.05, 0.05);
     let mut chart = Panel::new(theme, "time t (s)", &y_desc).lines(&top, padded(t, 0.0, 0.0), y, &lines)?;
     legend(&mut chart, theme, SeriesLabelPosition::UpperLeft)?;
 
     // The envelope on a log axis, and the fitted exponential over the fit
     // window as simulation.json gives it: ln|x1| = c + σω t.
-    let positive: Vec<(f64, f64)> = env.iter().copied().filter(|p| p.1 > 0.0).collect();
-    let (lo, hi) = extent(positive.iter().map(|p| p.1)).unwrap_or((1e-12, 1e-9));
-    let panel = Panel::new(theme, "time t (s)", "max|x1| per revolution (m)").y_format(power_of_ten);
+    let positive: Vec<(f64, f64)> =
+        env.iter().copied().filter(|p| p.1 > 0.0).map(|(t, m)| (t, factor * m)).collect();
+    let (lo, hi) = extent(positive.iter().map(|p| p.1)).unwrap_or((1e-3, 1.0));
+    let panel = Panel::new(theme, "time t (s)", "max|x1| per revolution / x1(0)").y_format(power_of_ten);
     let mut chart = panel.draw(&bottom, padded(t, 0.0, 0.0), (lo / 2.0..hi * 2.0).log_scale())?;
     let envelope_style = INK.stroke_width(theme.upx(2.0));
     let thinned = thin(&positive, |x| chart.backend_coord(&(x, 1.0)).0);
@@ -94,13 +118,19 @@ pub(crate) fn waveform<DB: DrawingBackend>(root: &Area<DB>, title: &str, data: &
     let (g, c) = (s.growth_per_s, s.growth_fit.intercept_ln_m);
     let (a, b) = (s.growth_fit.start_s, s.growth_fit.end_s);
     let label = format!("fit: σω = {g:.4} 1/s (linear analysis {:.4} 1/s)", s.linear.growth_per_s);
-    reference_line(&mut chart, theme, [(a, (c + g * a).exp()), (b, (c + g * b).exp())], 2.5, label)?;
+    let fit = |t: f64| factor * (c + g * t).exp();
+    reference_line(&mut chart, theme, [(a, fit(a)), (b, fit(b))], 2.5, label)?;
     legend(&mut chart, theme, SeriesLabelPosition::LowerRight)
 }
 
 /// Fig. 8: the amplitude spectrum of x1 up to 2.5 × its peak, and around
 /// the peak.
-pub(crate) fn spectrum<DB: DrawingBackend>(root: &Area<DB>, title: &str, data: &SimData) -> DrawResult {
+pub(crate) fn spectrum<DB: DrawingBackend>(
+    root: &Area<DB>,
+    title: &str,
+    data: &SimData,
+    tips: &mut Tips,
+) -> DrawResult {
     let (theme, area) = titled(root, title)?;
     let (left, right) = area.split_horizontally((f64::from(root.dim_in_pixel().0) * 0.62) as i32);
     let s = &data.summary;
@@ -109,8 +139,9 @@ pub(crate) fn spectrum<DB: DrawingBackend>(root: &Area<DB>, title: &str, data: &
         ((2.5 * s.peak_frequency_hz.max(s.linear.frequency_hz) / 100.0).ceil() * 100.0).min(top_hz).max(1.0);
     let peak =
         data.spectrum.iter().filter(|r| r.frequency_hz <= x_max).map(|r| r.amplitude).fold(0.0, f64::max);
-    let (factor, unit) = length_unit(peak);
-    let y_desc = format!("amplitude of x1 ({unit})");
+    let (shown, power) = display_power(peak / knock(data));
+    let factor = shown / knock(data);
+    let y_desc = format!("amplitude of x1 / x1(0){power}, x1(0) = {}", initial_text(data));
     let y_top = (factor * peak * 1.15).max(f64::MIN_POSITIVE);
     let f_peak = s.peak_frequency_hz;
     let f_lin = s.linear.frequency_hz;
@@ -138,6 +169,13 @@ pub(crate) fn spectrum<DB: DrawingBackend>(root: &Area<DB>, title: &str, data: &
             let (x, y) = chart.backend_coord(&(f, a));
             let text = format!("peak {f_peak:.1} Hz");
             root.draw_text(&text, &theme.note(), (x + theme.ipx(10.0), y - theme.ipx(6.0)))?;
+            let tip = format!(
+                "spectral peak {} Hz, amplitude {} x1(0) (linear analysis {} Hz)",
+                engineering(f_peak, 6),
+                engineering(a / shown, 4),
+                engineering(f_lin, 6)
+            );
+            tips.circle((x, y), theme.ipx(8.0), tip);
         }
         if !zoomed {
             legend(&mut chart, theme, SeriesLabelPosition::UpperRight)?;
@@ -151,13 +189,15 @@ pub(crate) fn expansion<DB: DrawingBackend>(root: &Area<DB>, title: &str, data: 
     let theme = blank(root)?;
     let rows = &data.profile;
     let (lo, hi) = extent(rows.iter().flat_map(|r| [r.u_i_m, r.u_o_m])).unwrap_or((-1.0, 1.0));
-    let (factor, unit) = length_unit(lo.abs().max(hi.abs()));
+    // Scaled as Fig. 10: the thickness variation is the map's DTV, in µm.
+    let map = &data.summary.hot_spot_map;
+    let factor = if map.scale.is_finite() && map.scale > 0.0 { 1e6 * map.scale } else { 1e6 };
     let lines = Line::pair(
         ["inner face u_i", "outer face u_o"],
         rows.iter().map(|r| (r.angle_deg, factor * r.u_i_m)).collect(),
         rows.iter().map(|r| (r.angle_deg, factor * r.u_o_m)).collect(),
     );
-    let y_desc = format!("expansion after the pads ({unit})");
+    let y_desc = format!("expansion after the pads, scaled to {} µm DTV (µm)", engineering(map.dtv_um, 3));
     let y = padded((factor * lo, factor * hi), 0.05, 0.25);
     let mut chart =
         Panel::new(theme, "disc angle (°)", &y_desc).title(title).lines(root, 0.0..360.0, y, &lines)?;

@@ -1,25 +1,28 @@
 //! The charts of a thermal run: Figs. 2–4 and the rates per revolution.
 
 use judder_results::ThermalRow;
+use judder_results::format::engineering;
 use plotters::prelude::*;
 
+use super::Ctx;
 use super::common::{Area, Line, Panel, blank, extent, legend, nice_end, padded, titled};
 use crate::ThermalData;
 use crate::figure::DrawResult;
 use crate::style::PAIR;
 
-/// The rotation period of the run from revolutions.csv, s.
-fn period_s(data: &ThermalData) -> Option<f64> {
-    let revs = data.revolutions.as_deref()?;
-    let (first, last) = (revs.first()?, revs.last()?);
-    (revs.len() >= 2).then(|| (last.t_entry_s - first.t_entry_s) / (revs.len() - 1) as f64)
+/// ", at 39.948 Hz (ω = 251 rad/s)" when the speed is known, for titles
+/// (the chosen unit first, Hz too when it is another).
+pub(crate) fn speed_note(data: &ThermalData, ctx: &Ctx) -> String {
+    data.speed_hz().filter(|f| *f > 0.0).map_or(String::new(), |f| {
+        let omega = data.doc.as_ref().map_or(std::f64::consts::TAU * f, |d| d.omega_rad_s);
+        format!(", at {} (ω = {} rad/s)", ctx.speed_with_hz(f), engineering(omega, 4))
+    })
 }
 
-/// ", f = 39.95 Hz (ω = 251.0 rad/s)" when the period is known, for titles.
-pub(crate) fn speed_note(data: &ThermalData) -> String {
-    period_s(data).filter(|t| *t > 0.0).map_or(String::new(), |t| {
-        format!(", f = {:.2} Hz (ω = {:.1} rad/s)", 1.0 / t, std::f64::consts::TAU / t)
-    })
+/// Whether the two faces' temperatures coincide at every sample (both
+/// faces heated alike): then one line stands for both.
+pub(crate) fn faces_coincide(data: &ThermalData) -> bool {
+    data.samples.iter().all(|r| r.surface_inner_k == r.surface_outer_k)
 }
 
 /// The time axis of the whole run, s.
@@ -29,16 +32,22 @@ fn time_range(data: &ThermalData) -> std::ops::Range<f64> {
 }
 
 /// Fig. 2: both face temperatures, the whole run and its last revolutions.
+/// When the faces coincide, one line labelled for both; otherwise the
+/// inner face solid and thicker, the outer dashed over it, so that neither
+/// hides the other.
 pub(crate) fn surface<DB: DrawingBackend>(root: &Area<DB>, title: &str, data: &ThermalData) -> DrawResult {
     let (theme, area) = titled(root, title)?;
     let (left, right) = area.split_horizontally((f64::from(root.dim_in_pixel().0) * 0.64) as i32);
-    let faces = |from_s: f64| {
+    let coincide = faces_coincide(data);
+    let faces = |from_s: f64| -> Vec<Line> {
         let rows = data.samples.iter().filter(move |r| r.t_s >= from_s);
-        Line::pair(
-            ["inner face", "outer face"],
-            rows.clone().map(|r| (r.t_s, r.surface_inner_k)).collect(),
-            rows.map(|r| (r.t_s, r.surface_outer_k)).collect(),
-        )
+        let inner: Vec<(f64, f64)> = rows.clone().map(|r| (r.t_s, r.surface_inner_k)).collect();
+        if coincide {
+            let label = "inner = outer face (they coincide)".to_owned();
+            return vec![Line { label, points: inner, colour: PAIR[0], dashed: false }];
+        }
+        let outer = rows.map(|r| (r.t_s, r.surface_outer_k)).collect();
+        Line::pair(["inner face", "outer face"], inner, outer).into()
     };
     let t = extent(data.samples.iter().flat_map(|r| [r.surface_inner_k, r.surface_outer_k]))
         .unwrap_or((0.0, 1.0));
@@ -47,8 +56,9 @@ pub(crate) fn surface<DB: DrawingBackend>(root: &Area<DB>, title: &str, data: &T
     legend(&mut chart, theme, SeriesLabelPosition::UpperLeft)?;
 
     let end = data.samples[data.samples.len() - 1].t_s;
-    let (window, caption) = match period_s(data) {
-        Some(p) if p > 0.0 && 3.0 * p < end => (3.0 * p, "last 3 revolutions"),
+    let period = data.speed_hz().filter(|f| *f > 0.0).map(|f| 1.0 / f);
+    let (window, caption) = match period {
+        Some(p) if 3.0 * p < end => (3.0 * p, "last 3 revolutions"),
         _ => (0.05 * end, "last 5 % of the run"),
     };
     let lines = faces(end - window);

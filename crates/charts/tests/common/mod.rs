@@ -1,7 +1,9 @@
 //! Fixtures, written through judder-results' types and writers exactly as
-//! `judder sweep`, `judder thermal --out` and `judder simulate --out` write
-//! them: a synthetic sweep shaped like the paper's Fig. 6 around the n = 10
-//! resonance, a thermal run and a simulation at 41.39 Hz.
+//! `judder sweep`, `judder thermal --out`, `judder simulate --out` and a
+//! study write them: synthetic sweeps shaped like the paper's Fig. 6 (a
+//! small one around the n = 10 resonance, and one over the paper's whole
+//! grid), a thermal run, a simulation at 41.39 Hz, and studies over one and
+//! two axes whose sets are such sweeps.
 
 #![allow(dead_code)]
 
@@ -10,14 +12,16 @@ use std::ops::RangeInclusive;
 use std::path::Path;
 
 use judder_io::ParamsDocument;
-use judder_model::{Branch, Params, natural_modes};
+use judder_model::{Branch, ParamKey, Params, Vehicle, natural_modes};
 use judder_results::{
-    AgreementDoc, BANDS_JSON, Band, BandStats, BandsFile, Counts, GrowthFitDoc, HOTSPOTS_CSV, HotSpotMapDoc,
-    HotSpotRow, Interval, LinearDoc, NaturalModeDoc, PROFILE_CSV, Peak, ProfileRow, RATES_CSV,
-    REVOLUTIONS_CSV, ROOTS_CSV, RateRow, RevolutionRow, RootRow, RunInfo, RunWriter, SCHEMA_VERSION,
-    SIMULATION_JSON, SIMULATION_RUN, SIMULATION_SCHEMA_VERSION, SPECTRUM_CSV, SUMMARY_JSON, SWEEP_RUN,
-    SimulationDoc, SpectrumDoc, SpectrumRow, Summary, SweepInfo, THERMAL_CSV, THERMAL_RUN, ThermalRow,
-    WAVEFORM_CSV, WaveformRow, WorkStats,
+    AgreementDoc, AxisDoc, BANDS_JSON, Band, BandStats, BandsFile, CRITICAL_SPEEDS_CSV, Counts, GrowthFitDoc,
+    HOTSPOTS_CSV, HotSpotMapDoc, HotSpotRow, Interval, LinearDoc, NaturalModeDoc, PEAKS_CSV, PROFILE_CSV,
+    Peak, ProfileRow, RATES_CSV, REVOLUTIONS_CSV, RIGHTMOST, ROOTS_CSV, RateRow, RevolutionRow, RootRow,
+    RunInfo, RunWriter, SCHEMA_VERSION, SIMULATION_JSON, SIMULATION_RUN, SIMULATION_SCHEMA_VERSION,
+    SPECTRUM_CSV, STUDY_CSV, STUDY_JSON, STUDY_RUN, STUDY_SCHEMA_VERSION, SUMMARY_JSON, SWEEP_RUN, SetDoc,
+    SimulationDoc, SpectrumDoc, SpectrumRow, StudyDoc, StudyRow, Summary, SweepInfo, THERMAL_CSV,
+    THERMAL_JSON, THERMAL_RUN, THERMAL_SCHEMA_VERSION, ThermalDoc, ThermalFinalDoc, ThermalRow, WAVEFORM_CSV,
+    WORST_CSV, WaveformRow, WorkStats, study_table, worst_band,
 };
 use serde_json::json;
 
@@ -25,9 +29,26 @@ use serde_json::json;
 /// 414 Hz disc mode of the paper: n = 10 peaks at 41.39 Hz).
 const RESONANCE_HZ: f64 = 414.14;
 
-/// A sweep's result files, synthetic but shaped like the paper's: the
-/// anti-phase growth a resonance curve in the judder frequency n·f (narrow
-/// below 414 Hz, wide above), the in-phase growth small and positive.
+/// Natural frequencies of the caliper modes whose roots cross the strips
+/// (Table 3), Hz, and the damping of those roots, 1/s.
+const MODES_HZ: [f64; 2] = [273.19, 400.78];
+const MODE_DAMPING_PER_S: f64 = 70.0;
+
+/// How the growth of the thermal roots depends on n and the speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Shape {
+    /// Around the n = 10 resonance (39–44 Hz): the anti-phase growth a
+    /// resonance curve of height 1.7 1/s for every n, the in-phase growth
+    /// a slow ramp.
+    Small,
+    /// The paper's shape: σ a resonance curve in the judder frequency, the
+    /// growth σ·2πf, so lower n peak higher at higher speed (n = 5 at
+    /// 82.8 Hz with 3.33 1/s, n = 10 at 41.4 Hz with 1.67 1/s); the
+    /// in-phase σ = 0.0009 everywhere (growth 0.06–0.57 1/s).
+    Paper,
+}
+
+/// A sweep's result files, synthetic but shaped like the paper's.
 #[derive(Debug, Clone)]
 pub struct SweepFixture {
     /// Sweep name.
@@ -46,6 +67,21 @@ pub struct SweepFixture {
     pub thermal_rates: bool,
     /// Cells (speed index, n) written with `certified = false`.
     pub uncertified: Vec<(usize, u32)>,
+    /// The growth model.
+    pub shape: Shape,
+    /// Factor on the anti-phase resonance (1: as described in [`Shape`]).
+    pub gain: f64,
+    /// Added to every thermal root's growth, 1/s (negative: more stable).
+    pub offset_per_s: f64,
+    /// Mechanical roots where a caliper mode's Im s = f_mode/f falls in the strip.
+    pub mechanical: bool,
+    /// Cells (speed index, n) with a further, unlabelled root (σ below the
+    /// thermal roots').
+    pub unlabelled: Vec<(usize, u32)>,
+    /// bands.json's growth threshold, 1/s.
+    pub threshold: f64,
+    /// The vehicle summary.json records.
+    pub vehicle: Option<Vehicle>,
 }
 
 impl SweepFixture {
@@ -63,6 +99,29 @@ impl SweepFixture {
             params: Params::paper(),
             thermal_rates: false,
             uncertified: Vec::new(),
+            shape: Shape::Small,
+            gain: 1.0,
+            offset_per_s: 0.0,
+            mechanical: false,
+            unlabelled: Vec::new(),
+            threshold: 0.0,
+            vehicle: None,
+        }
+    }
+
+    /// The paper's grid at 0.5 Hz steps: 181 speeds 10–100 Hz × n = 1..30,
+    /// with the mechanical roots: n = 5 anti-phase peaks highest (3.33 1/s
+    /// at 82.8 Hz), each n at speed × n ≈ 414 Hz.
+    pub fn paper_like() -> Self {
+        Self {
+            name: "paper-like".into(),
+            from_hz: 10.0,
+            to_hz: 100.0,
+            step_hz: 0.5,
+            hot_spots: 1..=30,
+            shape: Shape::Paper,
+            mechanical: true,
+            ..Self::small()
         }
     }
 
@@ -77,16 +136,39 @@ impl SweepFixture {
         f64::from(n) + if branch == Branch::AntiPhase { 0.0058 } else { 0.0002 }
     }
 
-    /// Growth rate σω of the root of `branch` in strip n at `speed_hz`, 1/s.
-    pub fn growth(branch: Branch, n: u32, speed_hz: f64) -> f64 {
+    /// Growth rate σω of the thermal root of `branch` in strip n at
+    /// `speed_hz`, 1/s.
+    pub fn growth(&self, branch: Branch, n: u32, speed_hz: f64) -> f64 {
         let n_f = f64::from(n);
-        if branch == Branch::AntiPhase {
-            let detuning = Self::im(branch, n) * speed_hz - RESONANCE_HZ;
-            let width = if detuning < 0.0 { 7.2 } else { 40.0 };
-            2.1 / (1.0 + (detuning / width).powi(2)) - 0.4
-        } else {
-            0.1 + 0.03 * (speed_hz - 39.0) - 0.01 * (n_f - 10.0)
+        let detuning = Self::im(branch, n) * speed_hz - RESONANCE_HZ;
+        let width = if detuning < 0.0 { 7.2 } else { 40.0 };
+        let resonance = 1.0 / (1.0 + (detuning / width).powi(2));
+        let g = match (self.shape, branch) {
+            (Shape::Small, Branch::AntiPhase) => 2.1 * self.gain * resonance - 0.4,
+            (Shape::Small, _) => 0.1 + 0.03 * (speed_hz - 39.0) - 0.01 * (n_f - 10.0),
+            (Shape::Paper, Branch::AntiPhase) => (0.0074 * self.gain * resonance - 0.001) * TAU * speed_hz,
+            (Shape::Paper, _) => 0.0009 * TAU * speed_hz,
+        };
+        g + self.offset_per_s
+    }
+
+    /// The roots of strip n at a grid speed besides the thermal pair:
+    /// (branch, σ, Im s), in roots.csv order.
+    fn other_roots(&self, k: usize, n: u32, speed_hz: f64) -> Vec<(Branch, f64, f64)> {
+        let mut roots = Vec::new();
+        if self.unlabelled.contains(&(k, n)) {
+            roots.push((Branch::Unlabelled, -0.02, f64::from(n) - 0.2));
         }
+        if self.mechanical {
+            for mode in MODES_HZ {
+                let im = mode / speed_hz;
+                let sigma = -MODE_DAMPING_PER_S / (TAU * speed_hz);
+                if (f64::from(n) - 0.5..f64::from(n) + 0.5).contains(&im) && sigma >= -0.5 {
+                    roots.push((Branch::Mechanical, sigma, im));
+                }
+            }
+        }
+        roots
     }
 
     /// The rows of roots.csv, by speed, n, then branch (anti-phase first).
@@ -94,76 +176,101 @@ impl SweepFixture {
         let mut rows = Vec::new();
         for (k, speed_hz) in self.speeds().into_iter().enumerate() {
             for n in self.hot_spots.clone() {
+                let certified = !self.uncertified.contains(&(k, n));
+                let row = |branch: Branch, sigma: f64, im: f64| RootRow {
+                    speed_hz,
+                    hot_spots: n,
+                    branch,
+                    sigma,
+                    im,
+                    growth_per_s: sigma * TAU * speed_hz,
+                    frequency_hz: im * speed_hz,
+                    certified,
+                };
                 for branch in [Branch::AntiPhase, Branch::InPhase] {
-                    let growth_per_s = Self::growth(branch, n, speed_hz);
+                    let growth_per_s = self.growth(branch, n, speed_hz);
                     let im = Self::im(branch, n);
-                    rows.push(RootRow {
-                        speed_hz,
-                        hot_spots: n,
-                        branch,
-                        sigma: growth_per_s / (TAU * speed_hz),
-                        im,
-                        growth_per_s,
-                        frequency_hz: im * speed_hz,
-                        certified: !self.uncertified.contains(&(k, n)),
-                    });
+                    rows.push(RootRow { growth_per_s, ..row(branch, growth_per_s / (TAU * speed_hz), im) });
                 }
+                rows.extend(
+                    self.other_roots(k, n, speed_hz).into_iter().map(|(b, sigma, im)| row(b, sigma, im)),
+                );
             }
         }
         rows
     }
 
-    /// The bands of every (n, branch): unstable intervals with their edges
-    /// refined by bisection, the global maximum over the grid and every
-    /// interior maximum refined by golden section, as the sweep's analysis
-    /// gives them.
-    pub fn bands(&self) -> Vec<Band> {
+    /// The band of one series whose growth is `g`: unstable intervals and
+    /// those above the threshold with their edges refined by bisection,
+    /// the global maximum over the grid and every interior maximum refined
+    /// by golden section, as the sweep's analysis gives them.
+    fn band(&self, n: u32, series: &str, g: &dyn Fn(f64) -> f64, im: f64) -> Band {
         let speeds = self.speeds();
+        let peak_at = |f: f64| Peak { speed_hz: f, growth_per_s: g(f), frequency_hz: im * f };
+        let values: Vec<f64> = speeds.iter().map(|&f| g(f)).collect();
+        let intervals = |level: f64| {
+            let above = |f: f64| g(f) - level;
+            let mut out = Vec::new();
+            // Some(start) inside an interval (start None when it begins at
+            // the grid's first speed).
+            let mut from_hz = (values[0] > level).then_some(None);
+            for k in 1..speeds.len() {
+                match (values[k - 1] > level, values[k] > level) {
+                    (false, true) => from_hz = Some(Some(bisect(&above, speeds[k - 1], speeds[k]))),
+                    (true, false) => out.push(Interval {
+                        from_hz: from_hz.take().flatten(),
+                        to_hz: Some(bisect(&above, speeds[k - 1], speeds[k])),
+                    }),
+                    _ => {}
+                }
+            }
+            if let Some(from_hz) = from_hz {
+                out.push(Interval { from_hz, to_hz: None });
+            }
+            out
+        };
+        let peaks: Vec<Peak> = (1..speeds.len() - 1)
+            .filter(|&k| values[k] > values[k - 1] && values[k] >= values[k + 1])
+            .map(|k| peak_at(golden_max(g, speeds[k - 1], speeds[k + 1])))
+            .collect();
+        let best = (0..speeds.len()).max_by(|&a, &b| values[a].total_cmp(&values[b])).unwrap_or(0);
+        let peak = if best > 0 && best + 1 < speeds.len() {
+            peak_at(golden_max(g, speeds[best - 1], speeds[best + 1]))
+        } else {
+            peak_at(speeds[best])
+        };
+        let unstable_points = values.iter().filter(|&&v| v > 0.0).count();
+        Band {
+            hot_spots: n,
+            branch: series.into(),
+            unstable: intervals(0.0),
+            above_threshold: intervals(self.threshold),
+            peak: Some(peak),
+            peaks,
+            unstable_fraction: unstable_points as f64 / speeds.len() as f64,
+        }
+    }
+
+    /// The bands of every (n, series): anti-phase, in-phase, and the
+    /// strip's rightmost root (the larger of the two thermal roots: the
+    /// mechanical and unlabelled roots lie further left).
+    pub fn bands(&self) -> Vec<Band> {
         let mut bands = Vec::new();
         for n in self.hot_spots.clone() {
             for branch in [Branch::AntiPhase, Branch::InPhase] {
-                let g = |f: f64| Self::growth(branch, n, f);
-                let peak_at =
-                    |f: f64| Peak { speed_hz: f, growth_per_s: g(f), frequency_hz: Self::im(branch, n) * f };
-                let values: Vec<f64> = speeds.iter().map(|&f| g(f)).collect();
-                let mut unstable = Vec::new();
-                // Some(start) inside an unstable interval (start None when
-                // it begins at the grid's first speed).
-                let mut from_hz = (values[0] > 0.0).then_some(None);
-                for k in 1..speeds.len() {
-                    match (values[k - 1] > 0.0, values[k] > 0.0) {
-                        (false, true) => from_hz = Some(Some(bisect(&g, speeds[k - 1], speeds[k]))),
-                        (true, false) => unstable.push(Interval {
-                            from_hz: from_hz.take().flatten(),
-                            to_hz: Some(bisect(&g, speeds[k - 1], speeds[k])),
-                        }),
-                        _ => {}
-                    }
-                }
-                if let Some(from_hz) = from_hz {
-                    unstable.push(Interval { from_hz, to_hz: None });
-                }
-                let peaks: Vec<Peak> = (1..speeds.len() - 1)
-                    .filter(|&k| values[k] > values[k - 1] && values[k] >= values[k + 1])
-                    .map(|k| peak_at(golden_max(&g, speeds[k - 1], speeds[k + 1])))
-                    .collect();
-                let best = (0..speeds.len()).max_by(|&a, &b| values[a].total_cmp(&values[b])).unwrap_or(0);
-                let peak = if best > 0 && best + 1 < speeds.len() {
-                    peak_at(golden_max(&g, speeds[best - 1], speeds[best + 1]))
-                } else {
-                    peak_at(speeds[best])
-                };
-                let unstable_points = values.iter().filter(|&&v| v > 0.0).count();
-                bands.push(Band {
-                    hot_spots: n,
-                    branch: branch.name().into(),
-                    above_threshold: unstable.clone(),
-                    unstable,
-                    peak: Some(peak),
-                    peaks,
-                    unstable_fraction: unstable_points as f64 / speeds.len() as f64,
-                });
+                let g = |f: f64| self.growth(branch, n, f);
+                bands.push(self.band(n, branch.name(), &g, Self::im(branch, n)));
             }
+            let anti = |f: f64| self.growth(Branch::AntiPhase, n, f);
+            let rightmost = |f: f64| anti(f).max(self.growth(Branch::InPhase, n, f));
+            let mut band = self.band(n, RIGHTMOST, &rightmost, Self::im(Branch::AntiPhase, n));
+            // The frequency of the root that is rightmost at the peak.
+            if let Some(p) = band.peak.as_mut()
+                && anti(p.speed_hz) < p.growth_per_s
+            {
+                p.frequency_hz = Self::im(Branch::InPhase, n) * p.speed_hz;
+            }
+            bands.push(band);
         }
         bands
     }
@@ -182,8 +289,8 @@ impl SweepFixture {
         })
     }
 
-    /// Writes roots.csv, bands.json, summary.json (and rates.csv in the
-    /// thermal-rates mode) into `dir`.
+    /// Writes roots.csv, bands.json, critical_speeds.csv, peaks.csv,
+    /// summary.json (and rates.csv in the thermal-rates mode) into `dir`.
     pub fn write(&self, dir: &Path) {
         let mut run = RunWriter::begin(dir, SWEEP_RUN).unwrap();
         let rows = self.rows();
@@ -191,8 +298,12 @@ impl SweepFixture {
         let bands = self.bands();
         let edges =
             bands.iter().flat_map(|b| &b.unstable).flat_map(|i| [i.from_hz, i.to_hz]).flatten().count();
-        run.json(BANDS_JSON, &BandsFile::new(bands, 0.0)).unwrap();
+        let bands_file = BandsFile::new(bands, self.threshold);
+        run.json(BANDS_JSON, &bands_file).unwrap();
         let speeds = self.speeds();
+        let grid = [speeds[0], speeds[speeds.len() - 1]];
+        run.csv(CRITICAL_SPEEDS_CSV, &bands_file.critical_speed_rows()).unwrap();
+        run.csv(PEAKS_CSV, &bands_file.peak_rows(grid)).unwrap();
         if self.thermal_rates {
             let rates: Vec<RateRow> = speeds
                 .iter()
@@ -214,7 +325,7 @@ impl SweepFixture {
                 file_sha256: "5a1e".repeat(16),
                 definition: self.definition(),
                 speeds: speeds.len(),
-                speed_range_hz: [speeds[0], speeds[speeds.len() - 1]],
+                speed_range_hz: grid,
                 hot_spot_numbers: strips,
                 fingerprint: "f1a9".repeat(16),
             },
@@ -223,7 +334,7 @@ impl SweepFixture {
                 .iter()
                 .map(|m| NaturalModeDoc { frequency_hz: m.frequency_hz, shape: m.shape })
                 .collect(),
-            vehicle: None,
+            vehicle: self.vehicle.map(judder_io::VehicleSection),
             counts: Counts {
                 roots: rows.len() as u64,
                 work: WorkStats {
@@ -251,7 +362,7 @@ impl SweepFixture {
 }
 
 /// The zero of `g` in [a, b] (a sign change), to rounding.
-fn bisect(g: &impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
+fn bisect(g: &dyn Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
     let positive_at_a = g(a) > 0.0;
     while b - a > 1e-12 * b.abs() {
         let m = 0.5 * (a + b);
@@ -261,7 +372,7 @@ fn bisect(g: &impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
 }
 
 /// The maximum of the unimodal `g` in [a, b], by golden section to 1e-10.
-fn golden_max(g: &impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
+fn golden_max(g: &dyn Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
     let r = 0.5 * (5f64.sqrt() - 1.0);
     while b - a > 1e-10 {
         let (c, d) = (b - r * (b - a), a + r * (b - a));
@@ -270,9 +381,171 @@ fn golden_max(g: &impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
     0.5 * (a + b)
 }
 
-/// thermal.csv and revolutions.csv of a 2 s run at 41.39 Hz: a rising
+/// One axis of a [`StudyFixture`]: the parameters it moves together, its
+/// values and whether they are spaced logarithmically.
+#[derive(Debug, Clone)]
+pub struct StudyAxisFixture {
+    pub params: Vec<&'static str>,
+    pub values: Vec<f64>,
+    pub log: bool,
+}
+
+/// A study: every combination of the axes' values (the last varying
+/// fastest) is a set, a sweep like `base` whose anti-phase resonance and
+/// offset come from `set_shape` (of the set's values).
+pub struct StudyFixture {
+    pub name: String,
+    pub axes: Vec<StudyAxisFixture>,
+    pub base: SweepFixture,
+    /// (gain, offset 1/s) of a set's sweep from its values.
+    pub set_shape: fn(&[f64]) -> (f64, f64),
+}
+
+impl StudyFixture {
+    /// One axis, ki = ko from 3e6 to 1.5e7 N/m in 5 log steps; stiffer pads
+    /// grow faster (the gain rises with ki).
+    pub fn one_axis() -> Self {
+        let values: Vec<f64> = (0..5).map(|k| 3e6 * 5f64.powf(f64::from(k) / 4.0)).collect();
+        Self {
+            name: "pads".into(),
+            axes: vec![StudyAxisFixture {
+                params: vec!["mechanical.ki", "mechanical.ko"],
+                values,
+                log: true,
+            }],
+            base: SweepFixture { step_hz: 1.0, ..SweepFixture::paper_like() },
+            set_shape: |v| ((v[0] / 6.62e6).sqrt(), 0.0),
+        }
+    }
+
+    /// Two axes, ci = co (log, 3 values) × v (linear, 3 values): more
+    /// damping is more stable, the largest damping with the smallest
+    /// coupling stable everywhere (a σ = 0 contour between the sets).
+    pub fn two_axes() -> Self {
+        Self {
+            name: "damping".into(),
+            axes: vec![
+                StudyAxisFixture {
+                    params: vec!["mechanical.ci", "mechanical.co"],
+                    values: vec![20.0, 60.0, 180.0],
+                    log: true,
+                },
+                StudyAxisFixture {
+                    params: vec!["mechanical.v"],
+                    values: vec![5e-10, 1e-9, 1.5e-9],
+                    log: false,
+                },
+            ],
+            base: SweepFixture { step_hz: 2.0, hot_spots: 1..=12, ..SweepFixture::paper_like() },
+            set_shape: |v| {
+                let gain = (v[1] / 1e-9) * (53.9 / v[0]).sqrt();
+                (gain, if v[0] > 100.0 && v[1] < 7e-10 { -1.0 } else { 0.0 })
+            },
+        }
+    }
+
+    /// The sets' values, by index (the last axis fastest).
+    pub fn sets(&self) -> Vec<Vec<f64>> {
+        let mut sets: Vec<Vec<f64>> = vec![Vec::new()];
+        for axis in &self.axes {
+            sets = sets
+                .into_iter()
+                .flat_map(|prefix| {
+                    axis.values.iter().map(move |&v| {
+                        let mut s = prefix.clone();
+                        s.push(v);
+                        s
+                    })
+                })
+                .collect();
+        }
+        sets
+    }
+
+    /// The sweep of set `values`.
+    pub fn sweep_of(&self, index: usize, values: &[f64]) -> SweepFixture {
+        let mut params = self.base.params;
+        for (axis, &v) in self.axes.iter().zip(values) {
+            for key in &axis.params {
+                ParamKey::parse(key).unwrap().set_param(&mut params, v).unwrap();
+            }
+        }
+        let (gain, offset_per_s) = (self.set_shape)(values);
+        SweepFixture {
+            name: format!("{}-{index:04}", self.name),
+            params,
+            gain,
+            offset_per_s,
+            ..self.base.clone()
+        }
+    }
+
+    /// Writes `sets/NNNN/` (each a sweep), study.csv, worst.csv and
+    /// study.json into `dir`, as `judder sweep` writes a study.
+    pub fn write(&self, dir: &Path) {
+        let columns: Vec<String> =
+            self.axes.iter().flat_map(|a| a.params.iter().map(|p| (*p).to_owned())).collect();
+        let mut rows = Vec::new();
+        let mut worst = Vec::new();
+        let mut sets = Vec::new();
+        for (index, values) in self.sets().into_iter().enumerate() {
+            let set_dir = format!("sets/{index:04}");
+            std::fs::create_dir_all(dir.join(&set_dir)).unwrap();
+            let sweep = self.sweep_of(index, &values);
+            sweep.write(&dir.join(&set_dir));
+            let column_values: Vec<f64> =
+                self.axes.iter().zip(&values).flat_map(|(a, &v)| a.params.iter().map(move |_| v)).collect();
+            let bands = sweep.bands();
+            rows.extend(bands.iter().map(|b| StudyRow::of_band(index, column_values.clone(), b)));
+            worst.extend(worst_band(&bands).map(|b| StudyRow::of_band(index, column_values.clone(), b)));
+            sets.push(SetDoc { index, dir: set_dir, values, fingerprint: format!("{index:064}") });
+        }
+        let vary: Vec<serde_json::Value> = self
+            .axes
+            .iter()
+            .map(|a| {
+                let mut v = json!({"param": a.params, "values": a.values});
+                if a.log {
+                    v["scale"] = json!("log");
+                }
+                v
+            })
+            .collect();
+        let doc = StudyDoc {
+            schema_version: STUDY_SCHEMA_VERSION,
+            program: "judder 0.1.0".into(),
+            name: self.name.clone(),
+            file_sha256: "57ud".repeat(16),
+            definition: json!({"name": self.name, "vary": vary}),
+            axes: self
+                .axes
+                .iter()
+                .map(|a| AxisDoc {
+                    params: a.params.iter().map(|p| (*p).to_owned()).collect(),
+                    values: a.values.clone(),
+                })
+                .collect(),
+            cells: 0,
+            fingerprint: "5e75".repeat(16),
+            sets,
+        };
+        let mut run = RunWriter::begin(dir, STUDY_RUN).unwrap();
+        run.bytes(STUDY_CSV, &study_table(&columns, &rows, true)).unwrap();
+        run.bytes(WORST_CSV, &study_table(&columns, &worst, false)).unwrap();
+        run.json(STUDY_JSON, &doc).unwrap();
+        run.finish("fixture study").unwrap();
+    }
+}
+
+/// thermal.csv, revolutions.csv and thermal.json of a 2 s run at 41.39 Hz: a rising
 /// sawtooth of the face temperature, the mean and thickness following it.
 pub fn thermal_into(dir: &Path) {
+    thermal_with(dir, ParamsDocument::full(&Params::paper()));
+}
+
+/// The thermal run of [`thermal_into`] with the parameters `params` in
+/// thermal.json.
+pub fn thermal_with(dir: &Path, params: ParamsDocument) {
     let mut run = RunWriter::begin(dir, THERMAL_RUN).unwrap();
     let period = 1.0 / 41.39;
     let samples: Vec<ThermalRow> = (0..=2000)
@@ -306,6 +579,29 @@ pub fn thermal_into(dir: &Path) {
         })
         .collect();
     run.csv(REVOLUTIONS_CSV, &revolutions).unwrap();
+    let doc = ThermalDoc {
+        schema_version: THERMAL_SCHEMA_VERSION,
+        params,
+        omega_rad_s: TAU * 41.39,
+        speed_hz: 41.39,
+        duration_s: 1.9999998911,
+        q_in_w_m2: 1.0213e7,
+        h_w_m2k: 32.62,
+        loss_ratio: 0.003954,
+        dt_s: 2.6e-4,
+        dt_max_s: 1.3e-3,
+        steps_per_rev: 96,
+        alpha: Some(1.0000095),
+        beta: Some(0.9999972),
+        last: ThermalFinalDoc {
+            surface_inner_k: samples[2000].surface_inner_k,
+            surface_outer_k: samples[2000].surface_outer_k,
+            mean_k: samples[2000].mean_k,
+            thickness_m: samples[2000].thickness_m,
+        },
+        energy_error: -1.1e-15,
+    };
+    run.json(THERMAL_JSON, &doc).unwrap();
     run.finish("fixture thermal run").unwrap();
 }
 
@@ -434,4 +730,43 @@ pub fn png_size(bytes: &[u8]) -> (u32, u32) {
     assert_eq!(&bytes[12..16], b"IHDR");
     let be = |b: &[u8]| u32::from_be_bytes([b[0], b[1], b[2], b[3]]);
     (be(&bytes[16..20]), be(&bytes[20..24]))
+}
+
+/// The SVG text of a chart.
+pub fn svg(figure: &judder_charts::Figure) -> String {
+    String::from_utf8(figure.render(judder_charts::Format::Svg).unwrap()).unwrap()
+}
+
+/// The tooltips of an SVG chart: (shape tag, centre x, centre y, text).
+pub fn tooltips(svg: &str) -> Vec<(String, f64, f64, String)> {
+    let doc = roxmltree::Document::parse(svg).unwrap();
+    let Some(group) = doc.descendants().find(|n| n.attribute("class") == Some("tips")) else {
+        return Vec::new();
+    };
+    group
+        .children()
+        .filter(|n| n.is_element())
+        .map(|n| {
+            let num = |a: &str| n.attribute(a).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
+            let (x, y) = match n.tag_name().name() {
+                "circle" => (num("cx"), num("cy")),
+                _ => (num("x") + num("width") / 2.0, num("y") + num("height") / 2.0),
+            };
+            let text = n.children().find(|c| c.has_tag_name("title")).and_then(|t| t.text()).unwrap_or("");
+            (n.tag_name().name().to_owned(), x, y, text.to_owned())
+        })
+        .collect()
+}
+
+/// The texts of an SVG: (x, y, fill, text).
+pub fn texts(svg: &str) -> Vec<(f64, f64, String, String)> {
+    let doc = roxmltree::Document::parse(svg).unwrap();
+    doc.descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .map(|n| {
+            let num = |a: &str| n.attribute(a).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
+            let fill = n.attribute("fill").unwrap_or("").to_uppercase();
+            (num("x"), num("y"), fill, n.text().unwrap_or("").trim().to_owned())
+        })
+        .collect()
 }
