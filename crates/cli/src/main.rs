@@ -41,6 +41,10 @@ enum Command {
     Sweep(commands::sweep::Args),
     /// Bands and peaks of a finished sweep, most dangerous first.
     Bands(commands::bands::Args),
+    /// Which parameter changes stabilise a sweep's most dangerous bands, verified by re-solving.
+    Advise(commands::advise::Args),
+    /// The stability boundary of one thermal root in the (speed, parameter) plane, by continuation.
+    Boundary(commands::boundary::Args),
     /// Time-domain simulation at one speed, compared with the linear analysis (Figs. 7–10).
     Simulate(commands::simulate::Args),
     /// Draw every chart of a results directory into DIR/charts/ (SVG, PNG).
@@ -75,6 +79,8 @@ fn main() -> ExitCode {
         Command::Thermal(args) => commands::thermal::run(&args),
         Command::Sweep(args) => commands::sweep::run(&args),
         Command::Bands(args) => commands::bands::run(&args),
+        Command::Advise(args) => commands::advise::run(&args),
+        Command::Boundary(args) => commands::boundary::run(&args),
         Command::Simulate(args) => commands::simulate::run(&args),
         Command::Plot(args) => commands::plot::run(&args),
         Command::Report(args) => commands::report::run(&args),

@@ -1,12 +1,16 @@
 //! Benchmarks of the characteristic determinant (issue 2 targets):
 //! one evaluation of ln det A with its logarithmic derivative (≤ 150 ns) and
 //! one certified all-roots strip (≤ 50 µs), on the paper's operating point
-//! 41.39 Hz, N = 10 (Fig. 6 / Table 4).
+//! 41.39 Hz, N = 10 (Fig. 6 / Table 4); and the sensitivities of one root
+//! to every parameter (issue 13: ≤ 2 µs).
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use judder_det::{CharacteristicMatrix, DEFAULT_SIGMA_RANGE, Region, RootOptions, find_roots, solve_strip};
+use judder_det::{
+    CharacteristicMatrix, DEFAULT_SIGMA_RANGE, Parameter, Region, RootDerivatives, RootOptions, find_roots,
+    solve_strip,
+};
 use judder_model::{MechanicalParams, ThermalRates};
 use num_complex::Complex64;
 
@@ -39,5 +43,21 @@ fn strip(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, evaluation, strip);
+fn sensitivities(c: &mut Criterion) {
+    let matrix = paper_point();
+    let strip = solve_strip(&matrix, 10, DEFAULT_SIGMA_RANGE, &[], &RootOptions::default()).unwrap();
+    let s = strip.rightmost().unwrap().s;
+    let parameters = Parameter::all();
+    c.bench_function("sensitivities of one root to every parameter", |b| {
+        b.iter(|| {
+            let derivatives = RootDerivatives::at(&matrix, black_box(s));
+            parameters
+                .iter()
+                .map(|&p| derivatives.growth_and_frequency(p))
+                .fold(0.0, |acc, (g, f)| acc + g + f)
+        })
+    });
+}
+
+criterion_group!(benches, evaluation, strip, sensitivities);
 criterion_main!(benches);

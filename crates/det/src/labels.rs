@@ -215,7 +215,7 @@ fn continue_to_weak_coupling(
             if derivatives.ill_conditioned() {
                 return ends;
             }
-            slopes.push(derivatives.ds(&current, Parameter::Key(ParamKey::V)) * current.params().v);
+            slopes.push(derivatives.ds(Parameter::Key(ParamKey::V)) * current.params().v);
         }
         // Keep every predicted move short against the gaps between roots.
         let gaps: Vec<f64> = active

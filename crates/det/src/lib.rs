@@ -34,7 +34,11 @@ pub use matrix::{CharacteristicMatrix, DIM, Evaluation};
 pub use newton::{LogDerivative, NewtonOptions, NewtonResult, Termination};
 pub use region::{Edge, Region};
 pub use roots::{Certificate, RootOptions, RootSet, SolveStats, find_roots, find_roots_sharing, sort_roots};
-pub use sensitivity::{ILL_CONDITIONED, Parameter, RootDerivatives};
+pub use sensitivity::{
+    ILL_CONDITIONED, LevelSpeedDerivatives, NotDifferentiable, PEAK_SPEED_STEP, Parameter,
+    ParameterSensitivity, PeakDerivatives, RootDerivatives, SpeedLine, follow_root, level_speed_derivatives,
+    peak_derivatives,
+};
 
 use num_complex::Complex64;
 

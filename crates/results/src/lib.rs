@@ -9,8 +9,11 @@
 //! round-trip text, so a file read back gives the numbers bit for bit.
 //!
 //! - a sweep: [`ROOTS_CSV`] ([`RootRow`]), [`RATES_CSV`] ([`RateRow`]),
-//!   [`BANDS_JSON`] ([`BandsFile`]), [`SUMMARY_JSON`] ([`Summary`]), and
-//!   the per-unit [`Checkpoint`]s of a running sweep;
+//!   [`BANDS_JSON`] ([`BandsFile`]), [`SUMMARY_JSON`] ([`Summary`]),
+//!   [`SENSITIVITIES_JSON`] ([`SensitivitiesFile`]), and the per-unit
+//!   [`Checkpoint`]s of a running sweep;
+//! - a boundary: [`BOUNDARY_CSV`] ([`BoundaryRow`]), [`BOUNDARY_JSON`]
+//!   ([`BoundaryDoc`]);
 //! - a thermal run: [`THERMAL_CSV`] ([`ThermalRow`]), [`REVOLUTIONS_CSV`]
 //!   ([`RevolutionRow`]);
 //! - a simulation: [`SIMULATION_JSON`] ([`SimulationDoc`]),
@@ -19,12 +22,14 @@
 //! This crate depends on the model's plain types only; it does no
 //! numerics. Every write is atomic (through `judder-io`).
 
+mod boundary;
 mod error;
 pub mod format;
 mod headline;
 mod integrity;
 mod json;
 mod manifest;
+mod sensitivity;
 mod simulation;
 mod study;
 mod sweep;
@@ -32,6 +37,10 @@ mod table;
 mod thermal;
 mod units;
 
+pub use boundary::{
+    BOUNDARY_CSV, BOUNDARY_JSON, BOUNDARY_RUN, BOUNDARY_SCHEMA_VERSION, BoundaryDoc, BoundaryRow,
+    CriticalSpeedDoc, CurveDoc, FoldDoc, SliceDoc,
+};
 pub use error::ResultsError;
 pub use headline::{HeadlineRow, headline};
 pub use integrity::{HashingWriter, sha256_hex};
@@ -39,6 +48,10 @@ pub use json::{MAX_JSON_BYTES, check_schema, read_json, to_json_text, write_json
 pub use manifest::{
     FileEntry, MANIFEST_JSON, MANIFEST_SCHEMA_VERSION, Manifest, RunEntry, RunWriter, begin_run, finish_run,
     verify_run,
+};
+pub use sensitivity::{
+    EdgeDoc, EdgeSensitivity, ParameterDoc, PeakDoc, PeakSensitivity, SENSITIVITIES_JSON,
+    SENSITIVITIES_SCHEMA_VERSION, SensitivitiesFile, SensitivityStatus,
 };
 pub use simulation::{
     AgreementDoc, GrowthFitDoc, HOTSPOTS_CSV, HotSpotMapDoc, HotSpotRow, LinearDoc, PROFILE_CSV, ProfileRow,

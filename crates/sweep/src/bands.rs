@@ -19,9 +19,14 @@
 
 use std::f64::consts::TAU;
 
-use judder_det::{Branch, StripSolution};
+use judder_det::{
+    Branch, NotDifferentiable, Parameter, SpeedLine, StripSolution, level_speed_derivatives, peak_derivatives,
+};
 use judder_model::ThermalRates;
-use judder_results::{Band, BandStats, Cell, Interval, Peak};
+use judder_results::{
+    Band, BandStats, Cell, EdgeDoc, EdgeSensitivity, Interval, ParameterDoc, Peak, PeakDoc, PeakSensitivity,
+    SENSITIVITIES_SCHEMA_VERSION, SensitivitiesFile, SensitivityStatus,
+};
 use num_complex::Complex64;
 use rayon::prelude::*;
 
@@ -70,8 +75,13 @@ impl SeriesKind {
         root.map(|r| Complex64::new(r.sigma, r.im))
     }
 
+    /// The series named `name` in bands.json, if any.
+    pub fn from_name(name: &str) -> Option<Self> {
+        SERIES.into_iter().find(|s| s.name() == name)
+    }
+
     /// The series' root in a certified strip solution.
-    fn pick_solution(self, strip: &StripSolution) -> Option<Complex64> {
+    pub fn pick_solution(self, strip: &StripSolution) -> Option<Complex64> {
         match self {
             SeriesKind::Labelled(branch) => strip.branch(branch).map(|r| r.s),
             SeriesKind::Rightmost => strip.rightmost().map(|r| r.s),
@@ -133,9 +143,71 @@ struct Track {
 
 /// Results of a refinement job.
 enum Refined {
-    Edge { series: usize, at: Option<f64>, rising: bool, after: usize, bracket: (f64, f64), kind: EdgeKind },
-    Peak { series: usize, peak: Option<Peak>, at: usize },
-    Continuity { continuous: bool },
+    Edge {
+        series: usize,
+        at: Option<f64>,
+        rising: bool,
+        after: usize,
+        bracket: (f64, f64),
+        kind: EdgeKind,
+        derivatives: Option<Derivatives>,
+    },
+    Peak {
+        series: usize,
+        peak: Option<Peak>,
+        at: usize,
+        derivatives: Option<Derivatives>,
+    },
+    Continuity {
+        continuous: bool,
+    },
+}
+
+/// The parameters of sensitivities.json: every parameter of A(s) but the
+/// speed.
+fn sensitivity_parameters() -> Vec<Parameter> {
+    Parameter::all().into_iter().filter(|&p| p != Parameter::SpeedHz).collect()
+}
+
+/// The derivatives of a refined edge (d speed/dθ) or peak (d growth/dθ
+/// and d speed/dθ) for [`sensitivity_parameters`], or why not.
+#[derive(Debug, Clone, PartialEq)]
+struct Derivatives {
+    status: SensitivityStatus,
+    condition: f64,
+    d_growth_per_s: Vec<f64>,
+    d_speed_hz: Vec<f64>,
+}
+
+impl Derivatives {
+    fn failed(why: NotDifferentiable) -> Self {
+        let (status, condition) = match why {
+            NotDifferentiable::IllConditioned { condition } => (SensitivityStatus::IllConditioned, condition),
+            NotDifferentiable::Tangent | NotDifferentiable::NotAMaximum => {
+                (SensitivityStatus::Degenerate, f64::NAN)
+            }
+            NotDifferentiable::Lost | NotDifferentiable::Point(_) => {
+                (SensitivityStatus::NotRefined, f64::NAN)
+            }
+        };
+        Self { status, condition, d_growth_per_s: Vec::new(), d_speed_hz: Vec::new() }
+    }
+
+    fn not_refined() -> Self {
+        Self::failed(NotDifferentiable::Lost)
+    }
+}
+
+/// The line of operating points through speed f between grid points a and
+/// b: α, β as the refinement interpolates them.
+fn line_between(def: &SweepDefinition, a: &Point, b: &Point, f: f64) -> SpeedLine {
+    let width = b.f - a.f;
+    SpeedLine {
+        params: def.params().mechanical,
+        speed_hz: f,
+        rates: rates_between(a, b, f),
+        rates_per_hz: [(b.rates.alpha - a.rates.alpha) / width, (b.rates.beta - a.rates.beta) / width],
+    }
 }
 
 /// The band analysis of one map, fed one grid speed at a time.
@@ -146,6 +218,18 @@ pub struct BandAnalysis<'a> {
     speeds: usize,
     /// Growth rate above which a band counts as dangerous, 1/s (≥ 0).
     threshold: f64,
+    /// Whether to differentiate every refined edge and peak.
+    sensitivity: bool,
+}
+
+/// What [`BandAnalysis::finish`] found.
+pub struct BandsOutput {
+    /// One band per (hot-spot number, series), in bands.json order.
+    pub bands: Vec<Band>,
+    /// Counts of the analysis.
+    pub stats: BandStats,
+    /// sensitivities.json, when the sweep asks for it.
+    pub sensitivities: Option<SensitivitiesFile>,
 }
 
 impl<'a> BandAnalysis<'a> {
@@ -164,7 +248,14 @@ impl<'a> BandAnalysis<'a> {
                 })
             })
             .collect();
-        Self { def, tracks, jobs: Vec::new(), speeds: 0, threshold: def.threshold_growth_per_s() }
+        Self {
+            def,
+            tracks,
+            jobs: Vec::new(),
+            speeds: 0,
+            threshold: def.threshold_growth_per_s(),
+            sensitivity: def.sensitivity(),
+        }
     }
 
     /// Feeds grid speed `k` (in order, from 0): `cells[strip]` is the cell of
@@ -215,38 +306,49 @@ impl<'a> BandAnalysis<'a> {
 
     /// Refines every recorded job in parallel (on the current rayon pool)
     /// and returns the bands, ordered by hot-spot number then [`SERIES`],
-    /// with the counts of the analysis.
-    pub fn finish(self) -> (Vec<Band>, BandStats) {
+    /// with the counts of the analysis (and the derivatives of every edge
+    /// and peak when the sweep asks for them).
+    pub fn finish(self) -> BandsOutput {
         let def = self.def;
         let threshold = self.threshold;
+        let sensitivity = self.sensitivity;
         let refined: Vec<Refined> = self
             .jobs
             .par_iter()
             .with_max_len(1)
-            .map(|job| refine(def, &self.tracks, job, threshold))
+            .map(|job| refine(def, &self.tracks, job, threshold, sensitivity))
             .collect();
         let mut stats = BandStats::default();
         let mut edges: Vec<Vec<Edge>> = vec![Vec::new(); self.tracks.len()];
-        let mut peaks: Vec<Vec<(usize, Option<Peak>)>> = vec![Vec::new(); self.tracks.len()];
+        let mut peaks: Vec<Vec<PeakFound>> = vec![Vec::new(); self.tracks.len()];
         for r in refined {
             match r {
-                Refined::Edge { series, at, rising, after, bracket, kind } => {
-                    edges[series].push(Edge { after, at, rising, bracket, kind });
+                Refined::Edge { series, at, rising, after, bracket, kind, derivatives } => {
+                    edges[series].push(Edge { after, at, rising, bracket, kind, derivatives });
                 }
-                Refined::Peak { series, peak, at } => peaks[series].push((at, peak)),
+                Refined::Peak { series, peak, at, derivatives } => {
+                    peaks[series].push(PeakFound { at, peak, derivatives })
+                }
                 Refined::Continuity { continuous } => stats.branch_discontinuities += u64::from(!continuous),
             }
         }
-        let bands = self
-            .tracks
-            .iter()
-            .zip(edges)
-            .zip(peaks)
-            .map(|((track, edges), peaks)| {
-                assemble(def, self.speeds, threshold, track, &edges, &peaks, &mut stats)
-            })
-            .collect();
-        (bands, stats)
+        let mut bands = Vec::with_capacity(self.tracks.len());
+        let mut file = sensitivity.then(|| SensitivitiesFile {
+            schema_version: SENSITIVITIES_SCHEMA_VERSION,
+            parameters: parameter_docs(def),
+            edges: Vec::new(),
+            peaks: Vec::new(),
+        });
+        for ((track, mut edges), mut peaks) in self.tracks.iter().zip(edges).zip(peaks) {
+            edges.sort_by_key(|e| e.after);
+            peaks.sort_by_key(|p| p.at);
+            let band = assemble(def, self.speeds, threshold, track, &edges, &peaks, &mut stats);
+            if let Some(file) = file.as_mut() {
+                record_sensitivities(file, &band, threshold, &edges, &peaks);
+            }
+            bands.push(band);
+        }
+        BandsOutput { bands, stats, sensitivities: file }
     }
 }
 
@@ -288,7 +390,7 @@ fn probe(def: &SweepDefinition, n: u32, kind: SeriesKind, f: f64, a: &Point, b: 
     })
 }
 
-fn refine(def: &SweepDefinition, tracks: &[Track], job: &Job, threshold: f64) -> Refined {
+fn refine(def: &SweepDefinition, tracks: &[Track], job: &Job, threshold: f64, sensitivity: bool) -> Refined {
     match *job {
         Job::Edge { series, a, b, kind } => {
             let track = &tracks[series];
@@ -308,7 +410,23 @@ fn refine(def: &SweepDefinition, tracks: &[Track], job: &Job, threshold: f64) ->
             )
             .ok();
             let rising = value(b.f, b.s) > 0.0;
-            Refined::Edge { series, at, rising, after: a.k, bracket: (a.f, b.f), kind }
+            let derivatives = sensitivity.then(|| {
+                let Some(f) = at else { return Derivatives::not_refined() };
+                let Some(s) = probe(def, n, track.kind, f, &a, &b).filter(|s| s.re > def.sigma_range().0)
+                else {
+                    return Derivatives::not_refined();
+                };
+                match level_speed_derivatives(&line_between(def, &a, &b, f), s, &sensitivity_parameters()) {
+                    Ok(d) => Derivatives {
+                        status: SensitivityStatus::Ok,
+                        condition: d.condition,
+                        d_growth_per_s: Vec::new(),
+                        d_speed_hz: d.d_speed_hz,
+                    },
+                    Err(why) => Derivatives::failed(why),
+                }
+            });
+            Refined::Edge { series, at, rising, after: a.k, bracket: (a.f, b.f), kind, derivatives }
         }
         Job::Peak { series, a, b, c } => {
             let track = &tracks[series];
@@ -318,15 +436,36 @@ fn refine(def: &SweepDefinition, tracks: &[Track], job: &Job, threshold: f64) ->
                 probe(def, n, track.kind, f, left, right)
             };
             let gb = growth(b.f, b.s);
+            let mut root = None;
             let peak = match golden_max(|f| probe_at(f).map(|s| growth(f, s)), a.f, c.f, PEAK_TOLERANCE_HZ) {
-                Ok((f, g)) if g >= gb => {
-                    probe_at(f).map(|s| Peak { speed_hz: f, growth_per_s: g, frequency_hz: s.im * f })
-                }
+                Ok((f, g)) if g >= gb => probe_at(f).map(|s| {
+                    root = Some(s);
+                    Peak { speed_hz: f, growth_per_s: g, frequency_hz: s.im * f }
+                }),
                 // Not unimodal on the bracket: keep the grid point.
                 Ok(_) => Some(Peak { speed_hz: b.f, growth_per_s: gb, frequency_hz: b.s.im * b.f }),
                 Err(_) => None,
             };
-            Refined::Peak { series, peak, at: b.k }
+            let derivatives = sensitivity.then(|| {
+                let (Some(p), Some(s)) = (peak, root.filter(|s| s.re > def.sigma_range().0)) else {
+                    return Derivatives::not_refined();
+                };
+                let (left, right) = if p.speed_hz <= b.f { (&a, &b) } else { (&b, &c) };
+                match peak_derivatives(
+                    &line_between(def, left, right, p.speed_hz),
+                    s,
+                    &sensitivity_parameters(),
+                ) {
+                    Ok(d) => Derivatives {
+                        status: SensitivityStatus::Ok,
+                        condition: d.condition,
+                        d_growth_per_s: d.d_growth_per_s,
+                        d_speed_hz: d.d_speed_hz,
+                    },
+                    Err(why) => Derivatives::failed(why),
+                }
+            });
+            Refined::Peak { series, peak, at: b.k, derivatives }
         }
         Job::Continuity { series, a, b } => {
             let track = &tracks[series];
@@ -371,7 +510,7 @@ fn retracks(def: &SweepDefinition, n: u32, branch: Branch, a: &Point, b: &Point)
 
 /// A refined (or not) sign change of σ (or of σω − threshold) along a
 /// series.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 struct Edge {
     /// Of σ or of the growth over the threshold.
     kind: EdgeKind,
@@ -383,9 +522,23 @@ struct Edge {
     rising: bool,
     /// The grid speeds around it, Hz.
     bracket: (f64, f64),
+    /// How it moves with the parameters, when asked for.
+    derivatives: Option<Derivatives>,
 }
 
-/// The band of one series from its refined edges and peaks. An edge whose
+/// A refined (or not) interior growth maximum of a series.
+#[derive(Debug, Clone)]
+struct PeakFound {
+    /// Speed index of its grid point.
+    at: usize,
+    /// The peak; None when the refinement failed.
+    peak: Option<Peak>,
+    /// How it moves with the parameters, when asked for.
+    derivatives: Option<Derivatives>,
+}
+
+/// The band of one series from its refined edges and peaks (both in speed
+/// order). An edge whose
 /// refinement failed (a probe not certified, or the series' label moving to
 /// another root between grid speeds) is counted as unrefined and placed at
 /// the unstable end of its bracket, so that every unstable grid point stays
@@ -396,24 +549,20 @@ fn assemble(
     threshold: f64,
     track: &Track,
     edges: &[Edge],
-    peaks: &[(usize, Option<Peak>)],
+    peaks: &[PeakFound],
     stats: &mut BandStats,
 ) -> Band {
-    let mut edges = edges.to_vec();
-    edges.sort_by_key(|e| e.after);
-    let sigma: Vec<Edge> = edges.iter().copied().filter(|e| e.kind == EdgeKind::Sigma).collect();
+    let sigma: Vec<&Edge> = edges.iter().filter(|e| e.kind == EdgeKind::Sigma).collect();
     let unstable = intervals(def, speeds, track, &sigma, |p| p.s.re > 0.0, stats);
     let above_threshold = if threshold > 0.0 {
-        let growth_edges: Vec<Edge> = edges.iter().copied().filter(|e| e.kind == EdgeKind::Growth).collect();
+        let growth_edges: Vec<&Edge> = edges.iter().filter(|e| e.kind == EdgeKind::Growth).collect();
         intervals(def, speeds, track, &growth_edges, |p| growth(p.f, p.s) > threshold, stats)
     } else {
         unstable.clone()
     };
-    let mut peaks = peaks.to_vec();
-    peaks.sort_by_key(|p| p.0);
     let mut interior = Vec::with_capacity(peaks.len());
-    for (_, peak) in peaks {
-        match peak {
+    for found in peaks {
+        match found.peak {
             Some(p) => interior.push(p),
             None => stats.unrefined += 1,
         }
@@ -436,13 +585,109 @@ fn assemble(
     }
 }
 
+/// The values of the sweep's parameters in sensitivities.json.
+fn parameter_docs(def: &SweepDefinition) -> Vec<ParameterDoc> {
+    let mechanical = &def.params().mechanical;
+    let rates = match def.rates() {
+        crate::RatesSpec::Fixed { alpha, beta } => Some(ThermalRates { alpha, beta }),
+        crate::RatesSpec::Thermal { .. } => None,
+    };
+    sensitivity_parameters()
+        .into_iter()
+        .map(|p| {
+            let Parameter::Key(key) = p else { unreachable!("the speed is not a sensitivity parameter") };
+            ParameterDoc {
+                param: p.name().to_owned(),
+                unit: p.unit().to_owned(),
+                // In the thermal-rates mode α, β vary with the speed: the
+                // derivatives are per unit added to them at every speed.
+                value: key
+                    .of_mechanical(mechanical)
+                    .or_else(|| rates.and_then(|r| key.of_rates(&r)))
+                    .unwrap_or(f64::NAN),
+            }
+        })
+        .collect()
+}
+
+/// Appends the sensitivities of one band's edges and interior peaks to
+/// `file`: for every refined edge of its `unstable` intervals (and of its
+/// `above_threshold` intervals when the threshold is positive) and every
+/// refined interior peak, in speed order.
+fn record_sensitivities(
+    file: &mut SensitivitiesFile,
+    band: &Band,
+    threshold: f64,
+    edges: &[Edge],
+    peaks: &[PeakFound],
+) {
+    let values: Vec<f64> = file.parameters.iter().map(|p| p.value).collect();
+    let names: Vec<String> = file.parameters.iter().map(|p| p.param.clone()).collect();
+    let percent = |j: usize| 0.01 * values[j];
+    for edge in edges {
+        if edge.kind == EdgeKind::Growth && threshold <= 0.0 {
+            continue;
+        }
+        let Some(d) = &edge.derivatives else { continue };
+        let speed_hz = edge.at.unwrap_or(if edge.rising { edge.bracket.1 } else { edge.bracket.0 });
+        file.edges.push(EdgeDoc {
+            hot_spots: band.hot_spots,
+            branch: band.branch.clone(),
+            interval: match edge.kind {
+                EdgeKind::Sigma => "unstable",
+                EdgeKind::Growth => "above_threshold",
+            }
+            .to_owned(),
+            side: if edge.rising { "onset" } else { "end" }.to_owned(),
+            speed_hz,
+            status: d.status,
+            condition: d.condition,
+            sensitivity: d
+                .d_speed_hz
+                .iter()
+                .enumerate()
+                .map(|(j, &d_speed_hz)| EdgeSensitivity {
+                    param: names[j].clone(),
+                    d_speed_hz,
+                    speed_change_per_percent: d_speed_hz * percent(j),
+                })
+                .collect(),
+        });
+    }
+    for found in peaks {
+        let (Some(peak), Some(d)) = (found.peak, &found.derivatives) else { continue };
+        file.peaks.push(PeakDoc {
+            hot_spots: band.hot_spots,
+            branch: band.branch.clone(),
+            speed_hz: peak.speed_hz,
+            growth_per_s: peak.growth_per_s,
+            is_global: band.peak == Some(peak),
+            status: d.status,
+            condition: d.condition,
+            sensitivity: d
+                .d_growth_per_s
+                .iter()
+                .zip(&d.d_speed_hz)
+                .enumerate()
+                .map(|(j, (&d_growth_per_s, &d_speed_hz))| PeakSensitivity {
+                    param: names[j].clone(),
+                    d_growth_per_s,
+                    d_speed_hz,
+                    growth_change_per_percent: d_growth_per_s * percent(j),
+                    speed_change_per_percent: d_speed_hz * percent(j),
+                })
+                .collect(),
+        });
+    }
+}
+
 /// The intervals where `inside` holds along a series, from its first point
 /// and its refined edges (in order).
 fn intervals(
     def: &SweepDefinition,
     speeds: usize,
     track: &Track,
-    edges: &[Edge],
+    edges: &[&Edge],
     inside: impl Fn(&Point) -> bool,
     stats: &mut BandStats,
 ) -> Vec<Interval> {

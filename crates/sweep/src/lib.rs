@@ -136,6 +136,46 @@ pub fn run_sweep(
     })
 }
 
+/// The bands of a sweep computed in memory, without files or checkpoints:
+/// the units on the current rayon pool, in batches, streamed into the band
+/// analysis in order. Gives the bands a run of the same definition writes.
+/// For quick re-analyses (`judder advise`); a batch holds
+/// [`IN_MEMORY_BATCH`] units.
+pub fn analyse(def: &SweepDefinition) -> Result<bands::BandsOutput, SweepError> {
+    use rayon::prelude::*;
+    let plan = Plan::single(def.clone());
+    let map = &plan.maps()[0];
+    let strips = def.hot_spots().len();
+    let mut analysis = bands::BandAnalysis::new(def);
+    let units: Vec<UnitId> = plan.all_units().collect();
+    for batch in units.chunks(IN_MEMORY_BATCH) {
+        let results: Vec<judder_results::UnitResult> = batch
+            .par_iter()
+            .with_max_len(1)
+            .map(|&unit| compute::compute_unit(map, unit))
+            .collect::<Result<_, _>>()?;
+        for (unit, result) in batch.iter().zip(&results) {
+            let per_strip = result.cells.len() / strips;
+            for (j, k) in map.unit_speeds(unit.index).enumerate() {
+                let cells: Vec<&judder_results::Cell> =
+                    (0..strips).map(|strip| &result.cells[strip * per_strip + j]).collect();
+                let rates = match def.rates() {
+                    RatesSpec::Fixed { alpha, beta } => judder_model::ThermalRates { alpha, beta },
+                    RatesSpec::Thermal { .. } => {
+                        let [alpha, beta] = result.rates[j];
+                        judder_model::ThermalRates { alpha, beta }
+                    }
+                };
+                analysis.push(k, &cells, rates);
+            }
+        }
+    }
+    Ok(analysis.finish())
+}
+
+/// Units computed at once by [`analyse`].
+pub const IN_MEMORY_BATCH: usize = 64;
+
 /// What a finished study wrote.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StudyReport {

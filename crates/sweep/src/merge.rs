@@ -8,8 +8,8 @@ use judder_io::{AtomicFile, ParamsDocument};
 use judder_model::{ThermalRates, natural_modes};
 use judder_results::{
     BANDS_JSON, BandsFile, CRITICAL_SPEEDS_CSV, Counts, FileEntry, GROWTH_MAP_CSV, HashingWriter,
-    NaturalModeDoc, PEAKS_CSV, RATES_CSV, ROOTS_CSV, RateRow, RootRow, Row, RunInfo, SUMMARY_JSON, SWEEP_RUN,
-    Summary, SweepInfo, WorkStats, begin_run, finish_run, rows_block, to_json_text,
+    NaturalModeDoc, PEAKS_CSV, RATES_CSV, ROOTS_CSV, RateRow, RootRow, Row, RunInfo, SENSITIVITIES_JSON,
+    SUMMARY_JSON, SWEEP_RUN, Summary, SweepInfo, WorkStats, begin_run, finish_run, rows_block, to_json_text,
 };
 
 use crate::bands::BandAnalysis;
@@ -122,7 +122,7 @@ pub fn merge_map_with(
         }
     }
     let bands_started = Instant::now();
-    let (bands, band_stats) = analysis.finish();
+    let crate::bands::BandsOutput { bands, stats: band_stats, sensitivities } = analysis.finish();
     let bands_s = bands_started.elapsed().as_secs_f64();
     files.push(roots_file.commit()?);
     files.push(map_file.commit()?);
@@ -131,6 +131,9 @@ pub fn merge_map_with(
     }
     let bands_file = BandsFile::new(bands, def.threshold_growth_per_s());
     files.push(write_document(out, BANDS_JSON, &bands_file)?);
+    if let Some(sensitivities) = &sensitivities {
+        files.push(write_document(out, SENSITIVITIES_JSON, sensitivities)?);
+    }
     let grid = [def.speeds().at(0), def.speeds().at(def.speeds().len() - 1)];
     files.push(write_table(out, CRITICAL_SPEEDS_CSV, &bands_file.critical_speed_rows())?);
     files.push(write_table(out, PEAKS_CSV, &bands_file.peak_rows(grid))?);

@@ -79,6 +79,10 @@ pub struct SweepFile {
     /// Parameter axes: a study of one map per parameter set.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub vary: Option<Vec<crate::study::AxisSpec>>,
+    /// Also write sensitivities.json: how every band edge and peak moves
+    /// with each parameter.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sensitivity: Option<bool>,
 }
 
 fn default_name() -> String {
@@ -244,9 +248,15 @@ pub struct SweepDefinition {
     sigma_range: (f64, f64),
     threshold_growth_per_s: f64,
     vehicle: Option<Vehicle>,
+    sensitivity: bool,
 }
 
 impl SweepDefinition {
+    /// Whether the run also writes sensitivities.json.
+    pub fn sensitivity(&self) -> bool {
+        self.sensitivity
+    }
+
     /// Growth rate above which a band counts as dangerous, 1/s (≥ 0).
     pub fn threshold_growth_per_s(&self) -> f64 {
         self.threshold_growth_per_s
@@ -307,6 +317,45 @@ impl SweepDefinition {
     pub fn with_params(&self, params: Params) -> Result<Self, judder_model::ParamError> {
         params.validate()?;
         Ok(Self { params, ..self.clone() })
+    }
+
+    /// The same sweep with other fixed thermal rates (validated).
+    pub fn with_fixed_rates(&self, rates: ThermalRates) -> Result<Self, judder_model::ParamError> {
+        rates.validate()?;
+        Ok(Self { rates: RatesSpec::Fixed { alpha: rates.alpha, beta: rates.beta }, ..self.clone() })
+    }
+
+    /// The same sweep over some of its hot-spot numbers and the grid speeds
+    /// `speeds` (indices into [`Self::speeds`], increasing, non-empty), for
+    /// quick re-analyses of one band: the cells are those of the full sweep
+    /// to round-off (1e-13), their units cut differently; no
+    /// sensitivities. Panics on indices that are not in range.
+    pub fn restricted(&self, hot_spots: &[u32], speeds: std::ops::Range<usize>) -> Self {
+        assert!(!speeds.is_empty() && speeds.end <= self.speeds.len(), "speed indices within the grid");
+        assert!(hot_spots.iter().all(|n| self.hot_spots.contains(n)), "hot-spot numbers of the sweep");
+        Self {
+            speeds: SpeedGrid::Values(speeds.map(|k| self.speeds.at(k)).collect()),
+            hot_spots: hot_spots.to_vec(),
+            sensitivity: false,
+            ..self.clone()
+        }
+    }
+
+    /// The sweep a results directory was made by, from its summary.json: the
+    /// definition recorded there with the full parameter set recorded next
+    /// to it (so that a `params_file` need not exist any more).
+    pub fn of_summary(summary: &judder_results::Summary) -> Result<Self, SweepError> {
+        let mut file = summary.sweep.definition.clone();
+        let invalid = |message: String| SweepError::Invalid { origin: "summary.json".to_owned(), message };
+        let object =
+            file.as_object_mut().ok_or_else(|| invalid("the sweep definition is not an object".into()))?;
+        object.remove("params_file");
+        object.remove("vary");
+        object.insert(
+            "params".to_owned(),
+            serde_json::to_value(&summary.params).expect("parameter documents serialise"),
+        );
+        parse_sweep(&file.to_string(), "summary.json", Path::new("."))
     }
 }
 
@@ -394,6 +443,8 @@ pub struct Overrides {
     pub params_file: Option<PathBuf>,
     /// Parameters set on top, in order.
     pub settings: Vec<judder_io::Setting>,
+    /// Write sensitivities.json whatever the file says.
+    pub sensitivity: bool,
 }
 
 /// Reads and resolves a sweep file, plain or with parameter axes.
@@ -552,6 +603,7 @@ fn parse_file_with(
     let def = SweepDefinition {
         threshold_growth_per_s: threshold,
         vehicle,
+        sensitivity: file.sensitivity.unwrap_or(false),
         name: file.name.clone(),
         file_sha256: hex(&Sha256::digest(text.as_bytes())),
         params,
@@ -567,6 +619,9 @@ fn parse_file_with(
 /// Applies command-line overrides to a parsed sweep file: the parameter
 /// file first (inline, so the file records what ran), then each setting.
 fn apply_overrides(file: &mut SweepFile, base: &Path, overrides: &Overrides) -> Result<(), SweepError> {
+    if overrides.sensitivity {
+        file.sensitivity = Some(true);
+    }
     if overrides.params_file.is_none() && overrides.settings.is_empty() {
         return Ok(());
     }

@@ -1,6 +1,8 @@
 //! One module per subcommand: its clap arguments and its `run`.
 
+pub mod advise;
 pub mod bands;
+pub mod boundary;
 pub mod modes;
 pub mod params;
 pub mod plot;
@@ -94,16 +96,33 @@ impl ParamsArg {
     }
 }
 
+/// Creates an output directory (and its parents): exit 2 when the path
+/// cannot be one (e.g. a file is in the way), exit 1 when the disk is full.
+pub fn create_output_dir(dir: &std::path::Path) -> Result<(), Failure> {
+    std::fs::create_dir_all(dir).map_err(|e| {
+        let full = matches!(e.kind(), std::io::ErrorKind::StorageFull | std::io::ErrorKind::QuotaExceeded);
+        let error = anyhow::anyhow!("cannot create output directory {}: {e}", dir.display());
+        if full { Failure::Runtime(error) } else { Failure::Input(error) }
+    })
+}
+
 /// Takes the lock of a directory a command writes into (created if
 /// missing): exit 2 naming the holder when another process writes there.
+/// Holding it, removes the temporary files that killed runs left in the
+/// directory and in its `charts/` (the only subdirectory these commands
+/// write), as `judder sweep` does for its own.
 pub fn lock(dir: &std::path::Path, command: &str) -> Result<judder_io::DirLock, Failure> {
-    std::fs::create_dir_all(dir)
-        .map_err(|e| anyhow::anyhow!("cannot create output directory {}: {e}", dir.display()))
-        .input()?;
-    judder_io::DirLock::acquire(dir, command).map_err(|e| match e {
+    create_output_dir(dir)?;
+    let lock = judder_io::DirLock::acquire(dir, command).map_err(|e| match e {
         judder_io::IoError::Locked { .. } => Failure::Input(e.into()),
         other => Failure::Runtime(other.into()),
-    })
+    })?;
+    for sub in [dir.to_owned(), dir.join("charts")] {
+        judder_io::remove_temporary_files(&sub).map_err(|e| {
+            Failure::Runtime(anyhow::anyhow!("cannot remove temporary files in {}: {e}", sub.display()))
+        })?;
+    }
+    Ok(lock)
 }
 
 /// Prints a serialisable value as pretty JSON on stdout.

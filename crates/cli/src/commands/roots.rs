@@ -1,8 +1,10 @@
 //! `judder roots`: every root of one strip at one speed.
 
 use judder_det::{
-    CharacteristicMatrix, DEFAULT_SIGMA_RANGE, DetError, Phasor, RootOptions, StripSolution, solve_strip,
+    CharacteristicMatrix, DEFAULT_SIGMA_RANGE, DetError, ILL_CONDITIONED, Phasor, RootDerivatives,
+    RootOptions, StripSolution, solve_strip,
 };
+use judder_results::format::engineering;
 use serde::Serialize;
 
 use super::{ParamsArg, print_json};
@@ -16,6 +18,11 @@ use crate::table::Table;
 /// exact and every counted root was found. Each root is labelled in-phase or
 /// anti-phase (the thermal pair, by the relative phase of u_i and u_o) or
 /// mechanical, with its complex mode normalised to x1 = 1∠0° (Table 4).
+///
+/// With --sensitivity, each root also gets its derivatives with respect to
+/// every parameter of A(s) (ds/dθ = −yᵀ(∂A/∂θ)x / yᵀ(∂A/∂s)x, analytic; see
+/// docs/model.md "Sensitivities"), ranked by the change of the growth rate
+/// for +1 % of the parameter.
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// Rotation speed of the disc f, Hz (revolutions per second).
@@ -40,6 +47,12 @@ pub struct Args {
     beta: Option<f64>,
     #[command(flatten)]
     params: ParamsArg,
+    /// Also give each root's sensitivities: d(growth)/dθ (1/s per unit of θ), d(frequency)/dθ
+    /// (Hz per unit) and the growth change for +1 % of θ, for every mechanical parameter, α, β and
+    /// the speed, ranked by that change. A nearly double root (condition ≥ 1e10) is flagged
+    /// instead.
+    #[arg(long)]
+    sensitivity: bool,
     /// Print JSON instead of tables.
     #[arg(long)]
     json: bool,
@@ -83,6 +96,46 @@ struct RootJson {
     frequency_hz: f64,
     branch: &'static str,
     mode: ModeJson,
+    /// With --sensitivity: the root's condition figure (≥ 1).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    condition: Option<f64>,
+    /// With --sensitivity: whether the root is nearly double.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    ill_conditioned: Option<bool>,
+    /// With --sensitivity: ranked by |growth_change_per_percent|; empty
+    /// when ill-conditioned.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    sensitivity: Option<Vec<SensitivityJson>>,
+}
+
+#[derive(Serialize)]
+struct SensitivityJson {
+    param: &'static str,
+    unit: &'static str,
+    value: f64,
+    d_growth_per_s: f64,
+    d_frequency_hz: f64,
+    growth_change_per_percent: f64,
+}
+
+/// A root's sensitivities, or None (with its condition) when nearly double.
+struct RootSensitivity {
+    condition: f64,
+    ranked: Option<Vec<judder_det::ParameterSensitivity>>,
+}
+
+fn sensitivities(matrix: &CharacteristicMatrix, strip: &StripSolution) -> Vec<RootSensitivity> {
+    strip
+        .roots
+        .iter()
+        .map(|root| {
+            let derivatives = RootDerivatives::at(matrix, root.s);
+            RootSensitivity {
+                condition: derivatives.condition,
+                ranked: (!derivatives.ill_conditioned()).then(|| derivatives.ranked(matrix)),
+            }
+        })
+        .collect()
 }
 
 #[derive(Serialize)]
@@ -106,7 +159,7 @@ impl From<Phasor> for PhasorJson {
     }
 }
 
-fn to_json(speed_hz: f64, strip: &StripSolution) -> RootsJson {
+fn to_json(speed_hz: f64, strip: &StripSolution, sensitivity: Option<&[RootSensitivity]>) -> RootsJson {
     RootsJson {
         schema_version: ROOTS_SCHEMA_VERSION,
         speed_hz,
@@ -126,7 +179,8 @@ fn to_json(speed_hz: f64, strip: &StripSolution) -> RootsJson {
         roots: strip
             .roots
             .iter()
-            .map(|r| RootJson {
+            .enumerate()
+            .map(|(i, r)| RootJson {
                 sigma: r.s.re,
                 im: r.s.im,
                 growth_per_s: r.growth_per_s,
@@ -139,6 +193,22 @@ fn to_json(speed_hz: f64, strip: &StripSolution) -> RootsJson {
                     u_i: r.mode.u_i.into(),
                     u_o: r.mode.u_o.into(),
                 },
+                condition: sensitivity.map(|s| s[i].condition),
+                ill_conditioned: sensitivity.map(|s| s[i].ranked.is_none()),
+                sensitivity: sensitivity.map(|s| {
+                    s[i].ranked
+                        .iter()
+                        .flatten()
+                        .map(|p| SensitivityJson {
+                            param: p.parameter.name(),
+                            unit: p.parameter.unit(),
+                            value: p.value,
+                            d_growth_per_s: p.d_growth_per_s,
+                            d_frequency_hz: p.d_frequency_hz,
+                            growth_change_per_percent: p.growth_change_per_percent,
+                        })
+                        .collect()
+                }),
             })
             .collect(),
     }
@@ -162,8 +232,9 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     let matrix = CharacteristicMatrix::new(&params.mechanical, args.speed_hz, rates).input()?;
     let strip =
         solve_strip(&matrix, n, (args.sigma_min, args.sigma_max), &[], &RootOptions::default()).input()?;
+    let sensitivity = args.sensitivity.then(|| sensitivities(&matrix, &strip));
     if args.json {
-        return print_json(&to_json(args.speed_hz, &strip));
+        return print_json(&to_json(args.speed_hz, &strip, sensitivity.as_deref()));
     }
     let r = &strip.region;
     let found = strip.roots.len();
@@ -209,5 +280,47 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         ]);
     }
     print!("{}", modes.render());
+    if let Some(sensitivity) = sensitivity {
+        print_sensitivities(&strip, &sensitivity);
+    }
     Ok(())
+}
+
+fn print_sensitivities(strip: &StripSolution, sensitivity: &[RootSensitivity]) {
+    for (root, s) in strip.roots.iter().zip(sensitivity) {
+        println!(
+            "\nSensitivities of the {} root (growth {} 1/s, condition {}):",
+            root.branch.name(),
+            engineering(root.growth_per_s, 6),
+            engineering(s.condition, 3)
+        );
+        let Some(ranked) = &s.ranked else {
+            println!(
+                "  nearly double root (condition ≥ {}): its derivatives are not defined; move the speed \
+                 or the parameters slightly",
+                engineering(ILL_CONDITIONED, 1)
+            );
+            continue;
+        };
+        let mut table = Table::new(&[
+            "parameter",
+            "value",
+            "growth per +1 % (1/s)",
+            "d growth/dθ (1/s per unit)",
+            "d freq/dθ (Hz per unit)",
+        ]);
+        for p in ranked {
+            table.row(vec![
+                p.parameter.name().into(),
+                match p.parameter.unit() {
+                    "-" => engineering(p.value, 6),
+                    unit => format!("{} {unit}", engineering(p.value, 6)),
+                },
+                engineering(p.growth_change_per_percent, 4),
+                engineering(p.d_growth_per_s, 4),
+                engineering(p.d_frequency_hz, 4),
+            ]);
+        }
+        print!("{}", table.render());
+    }
 }

@@ -28,6 +28,8 @@ use crate::failure::Failure;
 ///                 unstable intervals (critical speeds), peaks
 ///   summary.json  parameters, sweep, counts, wall time, threads
 ///   rates.csv     α, β per speed (thermal-rates mode only)
+///   sensitivities.json  with --sensitivity (or "sensitivity": true): how
+///                 every band edge and peak moves per +1 % of each parameter
 ///   manifest.json every file's length and SHA-256 (written last)
 /// A sweep file with parameter axes ("vary") is a study: one map per
 /// parameter set in DIR/sets/NNNN/ (the files above plus sweep.json and
@@ -76,10 +78,18 @@ pub struct Args {
     /// Draw every chart into DIR/charts/ when done (as `judder plot DIR`).
     #[arg(long)]
     plot: bool,
+    /// Also write sensitivities.json: for every band edge and growth peak, its derivatives with
+    /// respect to every mechanical parameter, α and β (as the sweep file's "sensitivity": true).
+    #[arg(long)]
+    sensitivity: bool,
 }
 
 pub fn run(args: &Args) -> Result<(), Failure> {
-    let overrides = Overrides { params_file: args.params.params.clone(), settings: args.params.set.clone() };
+    let overrides = Overrides {
+        params_file: args.params.params.clone(),
+        settings: args.params.set.clone(),
+        sensitivity: args.sensitivity,
+    };
     let run = match &args.file {
         Some(path) => load_run(path, &overrides),
         None => parse_run(PAPER_SWEEP, "built-in paper-fig6.json", Path::new("."), &overrides),
