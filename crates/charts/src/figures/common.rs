@@ -4,7 +4,7 @@
 use std::ops::Range;
 
 use plotters::coord::Shift;
-use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
+use plotters::coord::ranged1d::{AsRangedCoord, Ranged, ValueFormatter};
 use plotters::coord::types::RangedCoordf64;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
@@ -29,16 +29,42 @@ pub(crate) fn extent(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64)
     })
 }
 
-/// `lo..hi` widened by `below` and `above` (fractions of its width); a
-/// range of zero width becomes ±1 % (or ±1) around its value.
+/// `lo..hi` widened by `below` and `above` (fractions of its width), a
+/// range plotters can draw whatever the values: a range narrower than a
+/// billionth of its values' magnitude (or than 1e-290) is a constant one
+/// and becomes ±1 % (or ±1) around its middle; one wider than f64 holds is
+/// cut to ±f64::MAX/2; a range with an end that is not finite is 0..1.
+/// (Plotters' tick placement loops forever on a range of infinite width
+/// and panics on a NaN end.)
 pub(crate) fn padded((lo, hi): (f64, f64), below: f64, above: f64) -> Range<f64> {
+    let (lo, hi) = if lo.is_finite() && hi.is_finite() { (lo.min(hi), lo.max(hi)) } else { (0.0, 1.0) };
     let width = hi - lo;
-    if width > 0.0 {
-        (lo - below * width)..(hi + above * width)
+    let (start, end) = if width > (1e-9 * lo.abs().max(hi.abs())).max(1e-290) {
+        let pad = if width.is_finite() { width } else { 0.0 };
+        (lo - below * pad, hi + above * pad)
     } else {
-        let d = if lo != 0.0 { 0.01 * lo.abs() } else { 1.0 };
-        (lo - d)..(hi + d)
-    }
+        let middle = lo / 2.0 + hi / 2.0;
+        let d = if middle.abs() > 1e-288 { 0.01 * middle.abs() } else { 1.0 };
+        (middle - d, middle + d)
+    };
+    let (start, end) = (start.max(-f64::MAX), end.min(f64::MAX));
+    if (end - start).is_finite() { start..end } else { start.max(-f64::MAX / 2.0)..end.min(f64::MAX / 2.0) }
+}
+
+/// The pixel column of `x` on `chart`. Plotters maps a point to pixels in
+/// i32 arithmetic that overflows for a value some 10⁷ axis lengths off the
+/// axis (y = 0 K on a panel spanning 1.7 µK at 318 K: fuzzing, `report`
+/// finding 1), so the column is found at the y axis's start, with x held
+/// within one axis length of its range (a point further out is off the
+/// plot either way).
+pub(crate) fn column<DB: DrawingBackend, Y: Ranged<ValueType = f64>>(
+    chart: &Chart<'_, DB, RangedCoordf64, Y>,
+    x: f64,
+) -> i32 {
+    let Range { start, end } = chart.x_range();
+    let width = (end - start).abs();
+    let x = if width.is_finite() { x.clamp(start.min(end) - width, start.max(end) + width) } else { x };
+    chart.backend_coord(&(x, chart.y_range().start)).0
 }
 
 /// One line of a line chart, in data coordinates.
@@ -344,7 +370,7 @@ pub(crate) fn draw_line<'a, DB: DrawingBackend + 'a>(
     line: &Line,
     theme: Theme,
 ) -> DrawResult {
-    let thinned = crate::layout::thin(&line.points, |x| chart.backend_coord(&(x, 0.0)).0);
+    let thinned = crate::layout::thin(&line.points, |x| column(chart, x));
     let style = line.colour.stroke_width(theme.upx(2.0));
     let sample = theme.ipx(26.0);
     let label = line.label.clone();
@@ -465,5 +491,32 @@ mod tests {
         assert_eq!(eng_tick(&6.708e6), "6.71e6");
         assert_eq!(nice_end(9.99999), 10.0);
         assert_eq!(nice_end(9.5), 9.5);
+    }
+
+    #[test]
+    fn padded_ranges_are_finite_and_wide_enough_to_draw() {
+        assert_eq!(padded((0.0, 10.0), 0.1, 0.2), -1.0..12.0);
+        assert_eq!(padded((5.0, 5.0), 0.1, 0.1), 4.95..5.05);
+        assert_eq!(padded((0.0, 0.0), 0.1, 0.1), -1.0..1.0);
+        // 1.7 µK at 318 K is data (fuzzing, report finding 1); 3 ulps are not.
+        let thin = padded((318.187829160, 318.18783081), 0.0, 0.0);
+        assert_eq!(thin, 318.187829160..318.18783081);
+        let ulps = padded((300.0, 300.0 + 3.0 * (300f64.next_up() - 300.0)), 0.0, 0.0);
+        assert!((ulps.end - ulps.start - 6.0).abs() < 1e-9, "{ulps:?}");
+        let max = f64::MAX;
+        for (lo, hi) in [
+            (-max, max),
+            (max, max),
+            (-max, -max),
+            (5e-324, 1e-323),
+            (f64::NAN, 1.0),
+            (f64::NEG_INFINITY, 0.0),
+            (1.0, -1.0),
+        ] {
+            let r = padded((lo, hi), 0.05, 0.1);
+            assert!(r.start.is_finite() && r.end.is_finite(), "({lo}, {hi}): {r:?}");
+            let width = r.end - r.start;
+            assert!(width.is_finite() && width > 0.0, "({lo}, {hi}): {r:?}");
+        }
     }
 }

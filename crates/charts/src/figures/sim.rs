@@ -9,7 +9,7 @@ use judder_results::WaveformRow;
 use judder_results::format::engineering;
 
 use super::common::{
-    Area, Line, Panel, blank, colour_bar, display_power, draw_line, extent, legend, nice_end, padded,
+    Area, Line, Panel, blank, colour_bar, column, display_power, draw_line, extent, legend, nice_end, padded,
     power_of_ten, reference_line, titled,
 };
 use crate::SimData;
@@ -108,9 +108,10 @@ pub(crate) fn waveform<DB: DrawingBackend>(root: &Area<DB>, title: &str, data: &
         env.iter().copied().filter(|p| p.1 > 0.0).map(|(t, m)| (t, factor * m)).collect();
     let (lo, hi) = extent(positive.iter().map(|p| p.1)).unwrap_or((1e-3, 1.0));
     let panel = Panel::new(theme, "time t (s)", "max|x1| per revolution / x1(0)").y_format(power_of_ten);
-    let mut chart = panel.draw(&bottom, padded(t, 0.0, 0.0), (lo / 2.0..hi * 2.0).log_scale())?;
+    let mut chart =
+        panel.draw(&bottom, padded(t, 0.0, 0.0), (lo / 2.0..(hi * 2.0).min(f64::MAX)).log_scale())?;
     let envelope_style = INK.stroke_width(theme.upx(2.0));
-    let thinned = thin(&positive, |x| chart.backend_coord(&(x, 1.0)).0);
+    let thinned = thin(&positive, |x| column(&chart, x));
     chart
         .draw_series(LineSeries::new(thinned, envelope_style))?
         .label("envelope")

@@ -19,7 +19,7 @@ use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::common::{Area, LinearChart, Panel, blank, boxed_text, colour_bar, dash, extent, padded};
+use super::common::{Area, LinearChart, Panel, blank, boxed_text, colour_bar, column, dash, extent, padded};
 use super::{Branches, Ctx, growth_text, sweep_vars};
 use crate::figure::{DrawError, DrawResult};
 use crate::layout::{Placer, Rect, rings, thin};
@@ -245,7 +245,7 @@ pub(crate) fn growth<DB: DrawingBackend>(
     let mut chart = panel.draw(&main, ctx.speed(f0)..ctx.speed(f1), padded(growth, 0.05, 0.12))?;
 
     // Each curve in runs of certified roots, thinned to the pixel columns.
-    let column = |x: f64| chart.backend_coord(&(x, 0.0)).0;
+    let column_of = |x: f64| column(&chart, x);
     let runs: Vec<Vec<Vec<(f64, f64)>>> = series
         .iter()
         .map(|s| {
@@ -253,7 +253,7 @@ pub(crate) fn growth<DB: DrawingBackend>(
             runs.map(|run| {
                 let points: Vec<(f64, f64)> =
                     run.iter().map(|p| (ctx.speed(p.speed_hz), p.growth_per_s)).collect();
-                thin(&points, column)
+                thin(&points, column_of)
             })
             .collect()
         })
@@ -422,7 +422,7 @@ fn shade_unstable<'a, DB: DrawingBackend + 'a>(
             .filter_map(|r| grid.trusted(r, k).filter(|v| *v > 0.0).map(|v| (r, v)))
             .max_by(|a, b| a.1.total_cmp(&b.1))
             .map(|(r, growth)| Top { x: ctx.speed(speed), growth, n: grid.rows[r] });
-        let column = chart.backend_coord(&(ctx.speed(speed), 0.0)).0;
+        let column = column(chart, ctx.speed(speed));
         match columns.last_mut() {
             Some((c, best)) if *c == column => {
                 if top.is_some_and(|t| best.is_none_or(|b| t.growth > b.growth)) {
