@@ -64,10 +64,11 @@ TARGETS=(
 # Targets with an open finding outside the parsers (its minimised input in
 # fuzz/findings/): `all` skips them, loudly, until the fix lands; run them
 # by name. Remove the entry with the fix, and move the input into
-# fuzz/corpus/TARGET/regression-*.
-declare -A OPEN=(
-    [report]="fuzz/findings/report-1-thin-column-y-overflow.txt: judder-charts draw_line maps (x, 0.0) to find x's pixel column; plotters overflows i32 when y = 0 lies far outside the y range"
-)
+# fuzz/corpus/TARGET/regression-*. An entry reads
+#   [report]="fuzz/findings/report-1-NAME.txt: what fails, where"
+# None is open (report finding 1, a chart overflow, was fixed in
+# judder-charts: fuzz/corpus/report/regression-1-thin-column-y-overflow).
+declare -A OPEN=()
 
 SANITIZER="${FUZZ_SANITIZER:-none}"
 # cargo-fuzz passes -Z flags; the stable compiler accepts them with this.

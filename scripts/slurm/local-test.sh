@@ -6,11 +6,14 @@
 # 1. starts munged (unless one already answers), slurmctld and slurmd with a
 #    private configuration (SLURM_CONF in the work directory, own ports, own
 #    state and spool directories: a system Slurm, if any, is left alone);
-# 2. computes a small sweep unsharded (the reference), then through
-#    scripts/slurm/submit.sh as 4 array shards + the dependent merge job;
+# 2. computes a small parameter study (2 x 2 sets) unsharded (the reference),
+#    then through scripts/slurm/submit.sh as 4 array shards + the dependent
+#    merge job;
 # 3. waits for both jobs (bounded), checks that every shard task and the merge
-#    ran and succeeded, and that the merged roots.csv and bands.json equal the
-#    reference byte for byte, summary.json too once its "run" object is removed;
+#    ran and succeeded, and that the merged directory holds exactly the
+#    reference's files (study.json, study.csv, worst.csv, every
+#    sets/NNNN/{roots.csv,bands.json,...}) byte for byte, but summary.json
+#    without its "run" object and manifest.json without summary.json's entry;
 # 4. stops the daemons it started (on failure too), printing the logs' tails
 #    on failure. Prints one PASS or FAIL line.
 # Exit status: 0 PASS, 1 FAIL, 2 cannot run (not root). Safe to run again.
@@ -223,22 +226,53 @@ check_job() {
     done <<<"$(records "$id")"
 }
 
-compare_summaries() {
+# The merged tree $2 must hold exactly the files of the reference tree $1
+# (but the lock, the shards and the Slurm logs), byte for byte; summary.json
+# without its "run" object, manifest.json without summary.json's entries.
+compare_trees() {
     python3 - "$1" "$2" <<'PY'
-import difflib, json, sys
+import difflib, json, os, sys
 
-def without_run(path):
+ref_root, got_root = sys.argv[1], sys.argv[2]
+SKIP = {".lock", "shards", "slurm", ".partial"}
+
+def files(root):
+    out = set()
+    for d, dirs, names in os.walk(root):
+        dirs[:] = [x for x in dirs if x not in SKIP]
+        out.update(os.path.relpath(os.path.join(d, n), root) for n in names if n not in SKIP)
+    return out
+
+def normalised(path):
     with open(path, encoding="utf-8") as f:
         doc = json.load(f)
-    if not isinstance(doc, dict) or "run" not in doc:
-        sys.exit(f"{path}: no top-level \"run\" object")
-    del doc["run"]
+    name = os.path.basename(path)
+    if name == "summary.json":
+        if not isinstance(doc, dict) or "run" not in doc:
+            sys.exit(f"{path}: no top-level \"run\" object")
+        del doc["run"]
+    if name == "manifest.json":
+        for run in doc.get("runs", {}).values():
+            run["files"] = [f for f in run["files"] if f["name"] != "summary.json"]
     return json.dumps(doc, indent=2, ensure_ascii=False).splitlines()  # keeps the key order
 
-ref, got = without_run(sys.argv[1]), without_run(sys.argv[2])
+ref, got = files(ref_root), files(got_root)
 if ref != got:
-    print("\n".join(list(difflib.unified_diff(ref, got, "reference", "merged", lineterm=""))[:40]))
-    sys.exit(1)
+    sys.exit(f"different files: only in the reference {sorted(ref - got)}, only merged {sorted(got - ref)}")
+if not any(n.endswith("roots.csv") for n in ref) or "study.json" not in ref:
+    sys.exit(f"the reference holds no study: {sorted(ref)}")
+for name in sorted(ref):
+    a, b = os.path.join(ref_root, name), os.path.join(got_root, name)
+    if os.path.basename(name) in ("summary.json", "manifest.json"):
+        x, y = normalised(a), normalised(b)
+        if x != y:
+            print("\n".join(list(difflib.unified_diff(x, y, "reference", "merged", lineterm=""))[:40]))
+            sys.exit(f"{name} differs (beyond summary.json's run)")
+    else:
+        with open(a, "rb") as f, open(b, "rb") as g:
+            if f.read() != g.read():
+                sys.exit(f"{name} differs")
+print(f"{len(ref)} files equal")
 PY
 }
 
@@ -247,11 +281,14 @@ run_test() {
     # sweep-array.sbatch asks for 2 CPUs per shard; a 1-CPU machine has fewer
     [ "${NODE_CPUS:-1}" -ge 2 ] || opts+=(--cpus-per-task=1)
     rm -rf "$OUT" "$REF"
+    # 2 x 2 parameter sets x 501 speeds x 3 hot-spot numbers: 32 units, 8 per shard.
     cat >"$SWEEP" <<'EOF'
-{"name": "slurm-test", "speed_hz": {"from": 38.0, "to": 45.0, "step": 0.01}, "hot_spots": {"from": 9, "to": 11}}
+{"name": "slurm-test", "speed_hz": {"from": 39.0, "to": 44.0, "step": 0.01}, "hot_spots": {"from": 9, "to": 11},
+ "vary": [{"param": "mechanical.ki", "values": [5e6, 8e6]},
+          {"param": ["mechanical.ci", "mechanical.co"], "values": [30, 60]}]}
 EOF
     "$JUDDER" sweep "$SWEEP" --out "$REF" --quiet || fail "reference run '$JUDDER sweep $SWEEP --out $REF' failed"
-    for f in roots.csv bands.json summary.json; do
+    for f in study.json study.csv worst.csv sets/0003/roots.csv sets/0003/summary.json; do
         [ -s "$REF/$f" ] || fail "reference run wrote no $REF/$f"
     done
 
@@ -288,13 +325,10 @@ EOF
     f=$OUT/slurm/merge-$merge_id.out
     grep -q "^judder merge: job $merge_id " "$f" 2>/dev/null || fail "the merge job did not run merge.sbatch (log $f)"
 
-    for f in roots.csv bands.json; do
-        [ -f "$OUT/$f" ] || fail "merge wrote no $OUT/$f"
-        cmp "$REF/$f" "$OUT/$f" >&2 || fail "merged $f differs from the unsharded run"
+    for ((i = 0; i < SHARDS; i++)); do
+        grep -q '"complete": true' "$OUT/shards/$i/shard.json" 2>/dev/null || fail "shard $i is not complete"
     done
-    [ -f "$OUT/summary.json" ] || fail "merge wrote no $OUT/summary.json"
-    compare_summaries "$REF/summary.json" "$OUT/summary.json" >&2 ||
-        fail "merged summary.json (without \"run\") differs from the unsharded run"
+    compare_trees "$REF" "$OUT" >&2 || fail "the merged study differs from the unsharded run"
 }
 
 # ---------------------------------------------------------------- report, cleanup
@@ -329,7 +363,7 @@ on_exit() {
     fi
     teardown
     if [ "$rc" -eq 0 ]; then
-        echo "local-test: PASS: $SHARDS shards + merge through submit.sh equal the unsharded sweep (roots.csv, bands.json, summary.json without run) in ${SECONDS}s"
+        echo "local-test: PASS: $SHARDS shards + merge through submit.sh equal the unsharded study (every file; summary.json without run) in ${SECONDS}s"
     else
         echo "local-test: FAIL: ${REASON:-exit status $rc} (work directory $W)"
     fi

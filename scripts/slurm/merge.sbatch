@@ -1,7 +1,9 @@
 #!/bin/bash
-# merge.sbatch - merge the shards of a judder sweep into OUT/roots.csv,
-# OUT/bands.json and OUT/summary.json, byte for byte what one unsharded run
-# writes (summary.json differs only in its "run" object).
+# merge.sbatch - merge the shards of a judder sweep or study into OUT: the
+# files one unsharded run writes (roots.csv, bands.json, summary.json, the CSV
+# exports, manifest.json; of a study sets/NNNN/..., study.json, study.csv,
+# worst.csv), byte for byte (summary.json differs only in its "run" object,
+# which records the shards).
 #
 # Submitted by scripts/slurm/submit.sh with --dependency=afterok:<array job>
 # and --kill-on-invalid-dep=yes: it runs only if every shard succeeded, and is
@@ -12,15 +14,17 @@
 #
 #SBATCH --job-name=judder-merge
 #
-# Merging is single-threaded.
+# The merge streams the units in order (checking and reading them on its
+# worker threads, = the CPUs of the job) and refines the bands in parallel.
 #SBATCH --ntasks=1
-#SBATCH --cpus-per-task=1
+#SBATCH --cpus-per-task=2
 #
-# The merge holds the roots of the whole grid: about 200 bytes per cell
-# (speeds x hot-spot numbers); 4G covers ~20 million cells.
-#SBATCH --mem=4G
+# It holds a few units per worker thread at a time, whatever the grid; 1G is
+# plenty for the paper sweep and far beyond.
+#SBATCH --mem=1G
 #
-# Reading the shards and writing the results takes seconds to minutes.
+# Seconds: the paper sweep (270k cells, 57 MB of roots.csv) merges in about
+# one second.
 #SBATCH --time=00:30:00
 #
 # Log: %j = job id (submit.sh puts it under OUT/slurm/; this default is

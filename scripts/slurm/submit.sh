@@ -11,13 +11,15 @@ usage() {
     cat <<EOF
 Usage: $prog FILE N [sbatch options...]
 
-Submit the judder sweep FILE (JSON) as a Slurm job array of N shards
-(scripts/slurm/sweep-array.sbatch, --array=0-(N-1)), each running
-'judder sweep FILE --out OUT' on its share of the grid into OUT/shards/I/,
-then the merge job (scripts/slurm/merge.sbatch, --dependency=afterok on the
-array, --kill-on-invalid-dep=yes) that runs 'judder merge OUT' and writes
-OUT/roots.csv, OUT/bands.json and OUT/summary.json exactly as one unsharded
-'judder sweep' would. If any shard fails, the merge job is cancelled.
+Submit the judder sweep or study FILE (JSON) as a Slurm job array of N
+shards (scripts/slurm/sweep-array.sbatch, --array=0-(N-1)), each running
+'judder sweep FILE --out OUT --resume' on its share of the grid (judder takes
+the shard from SLURM_ARRAY_TASK_*) into OUT/shards/I/, then the merge job
+(scripts/slurm/merge.sbatch, --dependency=afterok on the array,
+--kill-on-invalid-dep=yes) that runs 'judder merge OUT' and writes into OUT
+exactly the files one unsharded 'judder sweep' writes (roots.csv, bands.json,
+summary.json, ...; of a study sets/NNNN/..., study.json, ...). If any shard
+fails, the merge job is cancelled; submitting again continues the shards.
 
 Prints the two job ids on stdout, one line each:
   array <job id>
@@ -34,10 +36,10 @@ Arguments:
            -A, --account=NAME      account charged for the jobs
            -t, --time=HH:MM:SS     wall-time limit per job (defaults: 1 h per
                                    shard, 30 min for the merge)
-           --mem=SIZE              memory per job (defaults: 2G per shard, 4G
-                                   for the merge; ~200 bytes per grid cell)
+           --mem=SIZE              memory per job (defaults: 2G per shard, 1G
+                                   for the merge; neither grows with the grid)
            -c, --cpus-per-task=K   CPUs per job = judder's worker threads
-                                   (defaults: 2 per shard, 1 for the merge)
+                                   (defaults: 2 per shard, 2 for the merge)
            -q, --qos=NAME, --constraint=FEATURES, --mail-type=END,FAIL, ...
          Not allowed: --array, --dependency (set by this script). Keep the
          environment exported (no --export=NONE): the jobs read the variables

@@ -18,9 +18,10 @@
 #SBATCH --ntasks=1
 #SBATCH --cpus-per-task=2
 #
-# Memory per shard. judder keeps about 200 bytes per grid cell (speeds x
-# hot-spot numbers): the paper sweep (270k cells) peaks near 50 MB. 2G covers
-# shards of ~10 million cells.
+# Memory per shard. A shard holds one unit (64 speeds x every hot-spot
+# number) per worker thread at a time, whatever the grid: the paper sweep
+# (N = 1..30) needs well under 100 MB; 2G leaves room for thousands of
+# hot-spot numbers.
 #SBATCH --mem=2G
 #
 # Wall-time limit per shard. A cell costs ~30 us of one CPU with fixed rates
@@ -44,12 +45,11 @@ if [ -z "${SLURM_ARRAY_TASK_ID:-}" ] || [ -z "${SLURM_ARRAY_TASK_COUNT:-}" ]; th
     exit 2
 fi
 
-# A task requeued after a node failure or preemption continues the finished
-# units of its shard instead of being refused by its own checkpoints.
-resume=()
-if [ "${SLURM_RESTART_COUNT:-0}" -gt 0 ]; then
-    resume=(--resume)
-fi
+# Always --resume: a task requeued after a node failure or preemption, or an
+# array submitted again after some shards failed, continues the units its
+# shard already finished (each checkpoint is checked; one of another sweep is
+# recomputed) instead of being refused by them. A fresh OUT starts from none.
+resume=(--resume)
 
 echo "judder sweep: array job ${SLURM_ARRAY_JOB_ID:-?} task $SLURM_ARRAY_TASK_ID" \
     "(min ${SLURM_ARRAY_TASK_MIN:-?}, step ${SLURM_ARRAY_TASK_STEP:-1}, count $SLURM_ARRAY_TASK_COUNT)" \

@@ -10,7 +10,7 @@ pub enum ChartError {
     Results(#[from] judder_results::ResultsError),
     /// The directory holds no results at all.
     #[error(
-        "{dir}: no results to plot (expected roots.csv of judder sweep, thermal.csv of judder thermal, waveform.csv of judder simulate or study.json of a study)"
+        "{dir}: no results to plot (expected roots.csv of judder sweep, thermal.csv of judder thermal, waveform.csv of judder simulate, study.json of a study or boundary.json of judder boundary)"
     )]
     NoResults {
         /// The directory.

@@ -6,7 +6,7 @@
 //! revolutions.csv, thermal.json) and a simulation (waveform.csv,
 //! spectrum.csv, profile.csv, hotspots.csv, simulation.json), whichever are
 //! there, or a parameter study (study.json, study.csv, worst.csv and each
-//! set's bands).
+//! set's bands), or a stability boundary (boundary.csv, boundary.json).
 //! [`figures`] lists every [`Figure`] those results allow; a figure renders
 //! itself as SVG or PNG ([`Figure::render`]). [`plot_directory`] writes them
 //! all into `DIR/charts/`, [`write_report`] assembles `DIR/report.html`.
@@ -24,6 +24,7 @@
 //! marks (peaks, map runs, root-locus points).
 
 mod data;
+mod diff;
 mod error;
 mod figure;
 mod figures;
@@ -35,7 +36,10 @@ mod report;
 mod style;
 mod tips;
 
-pub use data::{Results, Series, SetData, SimData, StudyAxis, StudyData, SweepData, ThermalData, Verdict};
+pub use data::{
+    BoundaryData, Results, Series, SetData, SimData, StudyAxis, StudyData, SweepData, ThermalData, Verdict,
+};
+pub use diff::{MAX_DIFF_CHARTS, render_diff_page, write_diff_page};
 pub use error::ChartError;
 pub use figure::{Figure, Format, Size};
 pub use figures::{Branches, PlotOptions, figures};

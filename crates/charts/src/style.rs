@@ -76,6 +76,8 @@ pub(crate) const UNCERTIFIED: RGBColor = RGBColor(0x73, 0x73, 0x73);
 /// Curves, peaks and labels of the hot-spot numbers that are not
 /// highlighted.
 pub(crate) const OTHER: RGBColor = RGBColor(0xbd, 0xbd, 0xbd);
+/// The unstable side of a stability boundary.
+pub(crate) const UNSTABLE_REGION: RGBColor = RGBColor(0xfc, 0xbb, 0xa1);
 /// The growth threshold line.
 pub(crate) const THRESHOLD: RGBColor = RGBColor(0xb2, 0x18, 0x2b);
 /// Cells and dots that are unstable but below the growth threshold: an

@@ -261,8 +261,25 @@ fn a_branch_selection_suffixes_the_file_names_and_the_readme_names_are_written()
         })
         .collect();
     assert!(gallery.len() >= 10, "{gallery:?}");
+    // The study and boundary charts of the README come from those runs.
+    let mut others = Vec::new();
+    for (k, write) in [
+        (|d: &std::path::Path| StudyFixture::one_axis().write(d)) as fn(&std::path::Path),
+        |d| StudyFixture::two_axes().write(d),
+        |d| common::boundary_into(d, None),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let dir = tempfile::tempdir().unwrap();
+        write(dir.path());
+        let results = Results::load(dir.path()).unwrap();
+        let drawn = figures(&results, &PlotOptions::default()).unwrap();
+        assert!(!drawn.is_empty(), "fixture {k} draws nothing");
+        others.extend(drawn.iter().map(|f| f.name().to_owned()));
+    }
     for name in gallery {
-        let written = [&both, &anti, &in_phase].iter().any(|names| names.iter().any(|n| n == name));
+        let written = [&both, &anti, &in_phase, &others].iter().any(|names| names.iter().any(|n| n == name));
         assert!(written, "README shows {name}.png, which no selection writes");
     }
 }

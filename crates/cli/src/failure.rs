@@ -1,4 +1,4 @@
-//! The two ways a command fails, and how each is reported.
+//! The ways a command fails, and how each is reported.
 
 use std::process::ExitCode;
 
@@ -9,6 +9,14 @@ pub enum Failure {
     Input(anyhow::Error),
     /// Something went wrong while running. Exit code 1.
     Runtime(anyhow::Error),
+    /// Whoever read stdout has closed it (`judder … | head -1`): the
+    /// command stops writing and ends quietly with exit code 0, as `cat`
+    /// or ripgrep do.
+    Closed,
+    /// The command ran to its end and its answer is "yes, something
+    /// differs" (`judder diff`): exit code 1, nothing on stderr (as
+    /// diff(1) and `git diff --exit-code`).
+    Differs,
 }
 
 impl Failure {
@@ -17,6 +25,8 @@ impl Failure {
         let (error, code) = match self {
             Failure::Input(e) => (e, 2),
             Failure::Runtime(e) => (e, 1),
+            Failure::Closed => return ExitCode::SUCCESS,
+            Failure::Differs => return ExitCode::from(1),
         };
         // The chain of causes, skipping any a message already quotes.
         let mut message = error.to_string();

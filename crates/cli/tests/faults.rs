@@ -520,10 +520,10 @@ fn kill_and_resume_loop_ends_with_the_reference_bytes() {
             assert!(entry.is_some(), "{context}: a finished run is not recorded");
             assert!(!out.join(".partial").exists(), "{context}: checkpoints kept after the merge");
         }
-        if roots_orphan {
-            // Killed while writing roots.csv: its entry was removed first.
-            assert!(entry.is_none(), "{context}: recorded while roots.csv was being written");
-        }
+        // Killed while writing roots.csv (into its temporary file): the
+        // previous generation, if any, is still recorded and whole (checked
+        // above); the manifest entry is removed only right before the
+        // temporary files are renamed into place.
         if !finished && !done {
             // Nothing finished yet: a reader must refuse whatever is there.
             assert!(entry.is_none() || seen.merge_seen, "{context}: a run recorded without its merge");

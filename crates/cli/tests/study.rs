@@ -111,4 +111,12 @@ fn bands_reads_a_study_and_one_of_its_sets() {
     let one = ok(&["bands", out.to_str().unwrap(), "--set", "1"]);
     assert!(one.contains("rightmost") && !one.contains("mechanical.ki"), "{one}");
     assert_input_error(&["bands", out.to_str().unwrap(), "--set", "5"], "sets 0 to 1");
+
+    // `sweep --plot` of a study draws the study charts, as `judder plot` does.
+    let plotted = dir.path().join("plotted");
+    let stdout = ok(&["sweep", &file, "--out", plotted.to_str().unwrap(), "--plot"]);
+    assert!(stdout.contains("wrote 2 charts (4 files)"), "{stdout}");
+    for name in ["study-peak-growth.svg", "study-peak-growth.png", "study-onset.svg", "study-onset.png"] {
+        assert!(plotted.join("charts").join(name).exists(), "{name}");
+    }
 }

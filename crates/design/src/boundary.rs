@@ -220,6 +220,46 @@ impl Boundary {
         Ok(out)
     }
 
+    /// The unstable speed intervals at θ = `value`, Hz, increasing: from
+    /// each onset (side `above`) to the next end (side `below`), from the
+    /// lowest speed of the request to an end without an onset before it,
+    /// and to the highest speed from an onset without an end after it. With
+    /// no critical speed at all the verdict of the certified strip at the
+    /// lowest speed decides (one interval over the whole range, or none);
+    /// None when that strip has no root of the branch.
+    pub fn unstable_speeds_at(
+        &self,
+        request: &BoundaryRequest,
+        value: f64,
+    ) -> Result<Option<Vec<(f64, f64)>>, DesignError> {
+        let (lowest, highest) = request.speed_range_hz;
+        let critical = self.critical_speeds_at(request, value)?;
+        if critical.is_empty() {
+            let tracer = Tracer::new(request)?;
+            let u = [0.0, (value - request.range.0) / tracer.param_scale];
+            return Ok(tracer
+                .labelled_root(u, None)
+                .map(|s| if s.re > 0.0 { vec![(lowest, highest)] } else { Vec::new() }));
+        }
+        let mut intervals = Vec::new();
+        let mut open = None;
+        for (i, &(speed, side)) in critical.iter().enumerate() {
+            match side {
+                Side::Above => open = Some(speed),
+                Side::Below => {
+                    let from = open.take().unwrap_or(if i == 0 { lowest } else { speed });
+                    if from < speed {
+                        intervals.push((from, speed));
+                    }
+                }
+            }
+        }
+        if let Some(from) = open {
+            intervals.push((from, highest));
+        }
+        Ok(Some(intervals))
+    }
+
     /// The curves' ends, as in boundary.json.
     pub fn end_names(curve: &BoundaryCurve) -> [String; 2] {
         curve.ends.map(|e| e.name().to_owned())

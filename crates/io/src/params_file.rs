@@ -172,7 +172,10 @@ impl<'de> Deserialize<'de> for VehicleSection {
                             "unknown key `{key}` in `vehicle` (known: rolling_radius_m)"
                         )));
                     }
-                    if radius.replace(map.next_value::<f64>()?).is_some() {
+                    if radius
+                        .replace(crate::strict::number_value(&mut map, "vehicle.rolling_radius_m")?)
+                        .is_some()
+                    {
                         return Err(de::Error::custom("key `vehicle.rolling_radius_m` is given twice"));
                     }
                 }
@@ -252,7 +255,7 @@ impl<'de> Visitor<'de> for SectionSeed<'_> {
     fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<(), A::Error> {
         let group = self.group;
         while let Some(name) = map.next_key::<String>()? {
-            let value: f64 = map.next_value()?;
+            let value = crate::strict::number_value(&mut map, &format!("{}.{name}", group.name()))?;
             if group == Group::Thermal && name == DIFFUSIVITY.name {
                 if self.doc.kappa.replace(value).is_some() {
                     return Err(de::Error::custom("key `thermal.kappa` is given twice"));
@@ -349,8 +352,11 @@ mod tests {
             (r#"{"thermal": {"kappa": 6.3e-6, "kappa": 6.3e-6}}"#, "given twice"),
             (r#"{"mechanical": [1, 2]}"#, "object"),
             (r#"[1, 2]"#, "object"),
-            (r#"{"mechanical": {"m1": "heavy"}}"#, "invalid type"),
-            (r#"{"mechanical": {"m1": [2.2]}}"#, "invalid type"),
+            (
+                r#"{"mechanical": {"m1": "heavy"}}"#,
+                "`mechanical.m1` must be a number, got the text \"heavy\"",
+            ),
+            (r#"{"mechanical": {"m1": [2.2]}}"#, "`mechanical.m1` must be a number, got a list"),
         ] {
             let err = params_from_json(text, "p").unwrap_err().to_string();
             assert!(err.contains(needle), "{text}: {err}");

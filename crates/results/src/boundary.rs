@@ -15,6 +15,8 @@ pub const BOUNDARY_CSV: &str = "boundary.csv";
 pub const BOUNDARY_JSON: &str = "boundary.json";
 /// The manifest's name for a boundary's files.
 pub const BOUNDARY_RUN: &str = "boundary";
+/// Parameter values boundary.json gives the unstable speeds at.
+pub const SHADING_VALUES: usize = 121;
 /// Version of the boundary.json layout.
 pub const BOUNDARY_SCHEMA_VERSION: u32 = 1;
 
@@ -79,6 +81,17 @@ pub struct SliceDoc {
     pub critical_speeds: Vec<CriticalSpeedDoc>,
 }
 
+/// The unstable speeds at one parameter value, for the chart's shading.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ShadingDoc {
+    /// The parameter's value, SI.
+    pub param_value: f64,
+    /// The unstable speed intervals `[from, to]`, Hz, increasing; None when
+    /// the verdict there is unknown (no root of the branch at the lowest
+    /// speed and no critical speed).
+    pub unstable_hz: Option<Vec<[f64; 2]>>,
+}
+
 /// boundary.json.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BoundaryDoc {
@@ -112,6 +125,9 @@ pub struct BoundaryDoc {
     pub folds: Vec<FoldDoc>,
     /// The critical speeds at the seed slices.
     pub slices: Vec<SliceDoc>,
+    /// The unstable speeds at [`SHADING_VALUES`] evenly spaced parameter
+    /// values, both ends included (what the chart shades).
+    pub shading: Vec<ShadingDoc>,
     /// Wall time, s.
     pub wall_time_s: f64,
 }

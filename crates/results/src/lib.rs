@@ -23,6 +23,7 @@
 //! numerics. Every write is atomic (through `judder-io`).
 
 mod boundary;
+mod diff;
 mod error;
 pub mod format;
 mod headline;
@@ -30,6 +31,7 @@ mod integrity;
 mod json;
 mod manifest;
 mod sensitivity;
+mod shard;
 mod simulation;
 mod study;
 mod sweep;
@@ -39,7 +41,12 @@ mod units;
 
 pub use boundary::{
     BOUNDARY_CSV, BOUNDARY_JSON, BOUNDARY_RUN, BOUNDARY_SCHEMA_VERSION, BoundaryDoc, BoundaryRow,
-    CriticalSpeedDoc, CurveDoc, FoldDoc, SliceDoc,
+    CriticalSpeedDoc, CurveDoc, FoldDoc, SHADING_VALUES, ShadingDoc, SliceDoc,
+};
+pub use diff::{
+    Change, DIFF_SCHEMA_VERSION, DiffReport, DiffRow, IntervalChange, KindMismatch, ParamChange, PeakChange,
+    Run, SET_MATCH_REL, SeriesChange, SetDiff, SetRef, StudyDiff, StudyRun, SweepDiff, SweepRun, Tolerances,
+    ValueChange, diff_runs, diff_studies, diff_sweeps, parameter_values,
 };
 pub use error::ResultsError;
 pub use headline::{HeadlineRow, headline};
@@ -53,6 +60,7 @@ pub use sensitivity::{
     EdgeDoc, EdgeSensitivity, ParameterDoc, PeakDoc, PeakSensitivity, SENSITIVITIES_JSON,
     SENSITIVITIES_SCHEMA_VERSION, SensitivitiesFile, SensitivityStatus,
 };
+pub use shard::{SHARD_JSON, SHARD_SCHEMA_VERSION, ShardDoc, ShardRunInfo, ShardSweepDoc};
 pub use simulation::{
     AgreementDoc, GrowthFitDoc, HOTSPOTS_CSV, HotSpotMapDoc, HotSpotRow, LinearDoc, PROFILE_CSV, ProfileRow,
     SIMULATION_JSON, SIMULATION_SCHEMA_VERSION, SPECTRUM_CSV, SimulationDoc, SpectrumDoc, SpectrumRow,

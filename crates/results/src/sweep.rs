@@ -411,6 +411,12 @@ pub struct RunInfo {
     pub threads: usize,
     /// Units taken from checkpoints of an interrupted run.
     pub resumed_units: usize,
+    /// The shards of a sharded run (`judder merge`), by index: then
+    /// `wall_time_s`, `bands_s`, `write_s` and `threads` are the merge's,
+    /// `grid_s` the longest shard's and `resumed_units` the shards' sum.
+    /// Absent for an unsharded run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shards: Option<Vec<crate::ShardRunInfo>>,
 }
 
 /// The sweep section of summary.json.

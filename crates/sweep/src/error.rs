@@ -57,6 +57,23 @@ pub enum SweepError {
         /// Global index of the unit.
         unit: usize,
     },
+    /// A shard of a sharded run is missing, incomplete, damaged or of
+    /// another run: the merge writes nothing.
+    #[error("{}: shard {index} {problem}", dir.display())]
+    Shard {
+        /// The shard's directory (`DIR/shards/I`).
+        dir: PathBuf,
+        /// Its index.
+        index: usize,
+        /// What is wrong with it.
+        problem: String,
+    },
+    /// The directory holds no shards to merge.
+    #[error("{}: no shards to merge (run `judder sweep FILE --out DIR --shard I/N` for I = 0..N-1 first)", dir.display())]
+    NoShards {
+        /// The directory `DIR/shards` looked in.
+        dir: PathBuf,
+    },
     /// The worker pool cannot be built.
     #[error("cannot start the worker threads: {0}")]
     Threads(String),

@@ -29,6 +29,7 @@ pub mod execute;
 pub mod merge;
 mod onedim;
 pub mod plan;
+pub mod shard;
 mod spec;
 pub mod store;
 pub mod study;
@@ -38,10 +39,12 @@ use std::time::Instant;
 
 pub use error::SweepError;
 pub use onedim::SearchFailure;
-pub use plan::{MapPlan, Plan, UnitId};
+pub use plan::{MAX_SHARDS, MapPlan, Plan, Shard, UnitId};
+pub use shard::{MergeReport, merge_shards, run_shard};
 pub use spec::{
-    HotSpotAxis, MAX_SWEEP_FILE_BYTES, Overrides, PAPER_SWEEP, RatesSpec, Run, SigmaRange, SpeedAxis,
-    SpeedGrid, SweepDefinition, SweepFile, load_run, load_sweep, paper_sweep, parse_run, parse_sweep,
+    HotSpotAxis, MAX_SWEEP_FILE_BYTES, Overrides, PAPER_SWEEP, RatesSpec, Run, RunSource, SigmaRange,
+    SpeedAxis, SpeedGrid, SweepDefinition, SweepFile, load_run, load_sweep, paper_sweep, parse_run,
+    parse_sweep,
 };
 pub use store::Store;
 pub use study::{Axis, Study, StudySet};
@@ -115,10 +118,7 @@ pub fn run_sweep(
     remove_temporary_files(out)?;
     remove_temporary_files(store.dir())?;
     store.prepare(options.resume, options.restart)?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(options.threads)
-        .build()
-        .map_err(|e| SweepError::Threads(e.to_string()))?;
+    let pool = thread_pool(options.threads)?;
     let threads = pool.current_num_threads();
     let plan = Plan::single(def.clone());
     pool.install(|| {
@@ -129,6 +129,7 @@ pub fn run_sweep(
             grid_s: started.elapsed().as_secs_f64(),
             threads,
             resumed_units: executed.resumed_units,
+            shards: None,
         };
         let report = merge::merge_map(&plan, 0, &store, out, run)?;
         store.remove()?;
@@ -206,92 +207,119 @@ pub fn run_study(
     options: &RunOptions,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<StudyReport, SweepError> {
-    use judder_results::{
-        AxisDoc, RunWriter, STUDY_CSV, STUDY_JSON, STUDY_RUN, STUDY_SCHEMA_VERSION, SetDoc, StudyDoc,
-        StudyRow, WORST_CSV, study_table, worst_band,
-    };
-
     let started = Instant::now();
     check_study_size(study, options)?;
     let out = &options.out_dir;
-    let io = |path: &std::path::Path| {
-        let path = path.to_owned();
-        move |source| SweepError::Io(judder_io::IoError::Write { path, source })
-    };
-    std::fs::create_dir_all(out).map_err(io(out))?;
+    std::fs::create_dir_all(out)
+        .map_err(|source| SweepError::Io(judder_io::IoError::Write { path: out.clone(), source }))?;
     let _lock = judder_io::DirLock::acquire(out, &format!("judder sweep (study {})", study.name()))?;
     let store = Store::in_dir(out);
     remove_temporary_files(out)?;
     remove_temporary_files(store.dir())?;
     store.prepare(options.resume, options.restart)?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(options.threads)
-        .build()
-        .map_err(|e| SweepError::Threads(e.to_string()))?;
+    let pool = thread_pool(options.threads)?;
     let threads = pool.current_num_threads();
-    let plan = Plan::of_maps(study.sets().iter().map(|s| s.def.clone()).collect());
+    let plan = study_plan(study);
     pool.install(|| {
-        judder_results::begin_run(out, STUDY_RUN)?;
+        judder_results::begin_run(out, judder_results::STUDY_RUN)?;
         let units: Vec<UnitId> = plan.all_units().collect();
         let executed = execute::execute(&plan, &units, &store, options.resume, progress)?;
-        let grid_s = started.elapsed().as_secs_f64();
-        let mut reports = Vec::with_capacity(study.sets().len());
-        for (map, set) in study.sets().iter().enumerate() {
-            let dir = out.join(Study::set_dir(set.index));
-            std::fs::create_dir_all(&dir).map_err(io(&dir))?;
-            let params = judder_results::to_json_text(&judder_io::ParamsDocument::full(set.def.params()));
-            let extra = [
-                ("sweep.json", set.sweep_file_text.clone().into_bytes()),
-                ("params.json", params.into_bytes()),
-            ];
-            let run = RunContext { started, grid_s, threads, resumed_units: executed.resumed_units };
-            reports.push(merge::merge_map_with(&plan, map, &store, &dir, run, &extra)?);
-        }
-        let fingerprints: String = plan.maps().iter().map(|m| m.fingerprint()).collect::<Vec<_>>().join("\n");
-        let doc = StudyDoc {
-            schema_version: STUDY_SCHEMA_VERSION,
-            program: format!("judder {}", env!("CARGO_PKG_VERSION")),
-            name: study.name().to_owned(),
-            file_sha256: study.file_sha256().to_owned(),
-            definition: serde_json::to_value(study.file()).expect("sweep files serialise"),
-            axes: study
-                .axes()
-                .iter()
-                .map(|a| AxisDoc {
-                    params: a.params.iter().map(|p| (*p).to_owned()).collect(),
-                    values: a.values.clone(),
-                })
-                .collect(),
-            sets: study
-                .sets()
-                .iter()
-                .zip(plan.maps())
-                .map(|(s, m)| SetDoc {
-                    index: s.index,
-                    dir: Study::set_dir(s.index),
-                    values: s.values.clone(),
-                    fingerprint: m.fingerprint().to_owned(),
-                })
-                .collect(),
-            cells: study.cells(),
-            fingerprint: judder_results::sha256_hex(fingerprints.as_bytes()),
+        let run = RunContext {
+            started,
+            grid_s: started.elapsed().as_secs_f64(),
+            threads,
+            resumed_units: executed.resumed_units,
+            shards: None,
         };
-        let columns = doc.columns();
-        let mut rows = Vec::new();
-        let mut worst = Vec::new();
-        for (set, report) in doc.sets.iter().zip(&reports) {
-            let values = doc.column_values(set);
-            rows.extend(report.bands.bands.iter().map(|b| StudyRow::of_band(set.index, values.clone(), b)));
-            worst.extend(
-                worst_band(&report.bands.bands).map(|b| StudyRow::of_band(set.index, values.clone(), b)),
-            );
-        }
-        let mut writer = RunWriter::begin(out, STUDY_RUN)?;
-        writer.bytes(STUDY_CSV, &study_table(&columns, &rows, true))?;
-        writer.bytes(WORST_CSV, &study_table(&columns, &worst, false))?;
-        writer.json(STUDY_JSON, &doc)?;
-        writer.finish(&doc.fingerprint)?;
+        let report = write_study(study, &plan, &store, out, &run)?;
         store.remove()?;
-        Ok(StudyReport { study: doc, sets: reports })
+        Ok(report)
     })
+}
+
+/// The plan of a study: one map per set, in set order.
+pub fn study_plan(study: &Study) -> Plan {
+    Plan::of_maps(study.sets().iter().map(|s| s.def.clone()).collect())
+}
+
+/// A rayon pool of `threads` workers (0: one per core).
+fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, SweepError> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| SweepError::Threads(e.to_string()))
+}
+
+/// The files of a study whose every unit is in `store`: each set's files
+/// into `out/sets/NNNN/`, then study.json, study.csv and worst.csv (see
+/// [`run_study`]). On the current rayon pool.
+pub(crate) fn write_study(
+    study: &Study,
+    plan: &Plan,
+    store: &Store,
+    out: &std::path::Path,
+    run: &RunContext,
+) -> Result<StudyReport, SweepError> {
+    use judder_results::{
+        AxisDoc, RunWriter, STUDY_CSV, STUDY_JSON, STUDY_RUN, STUDY_SCHEMA_VERSION, SetDoc, StudyDoc,
+        StudyRow, WORST_CSV, study_table, worst_band,
+    };
+
+    let io = |path: &std::path::Path| {
+        let path = path.to_owned();
+        move |source| SweepError::Io(judder_io::IoError::Write { path, source })
+    };
+    judder_results::begin_run(out, STUDY_RUN)?;
+    let mut reports = Vec::with_capacity(study.sets().len());
+    for (map, set) in study.sets().iter().enumerate() {
+        let dir = out.join(Study::set_dir(set.index));
+        std::fs::create_dir_all(&dir).map_err(io(&dir))?;
+        let params = judder_results::to_json_text(&judder_io::ParamsDocument::full(set.def.params()));
+        let extra =
+            [("sweep.json", set.sweep_file_text.clone().into_bytes()), ("params.json", params.into_bytes())];
+        reports.push(merge::merge_map_with(plan, map, store, &dir, run.clone(), &extra)?);
+    }
+    let doc = StudyDoc {
+        schema_version: STUDY_SCHEMA_VERSION,
+        program: format!("judder {}", env!("CARGO_PKG_VERSION")),
+        name: study.name().to_owned(),
+        file_sha256: study.file_sha256().to_owned(),
+        definition: serde_json::to_value(study.file()).expect("sweep files serialise"),
+        axes: study
+            .axes()
+            .iter()
+            .map(|a| AxisDoc {
+                params: a.params.iter().map(|p| (*p).to_owned()).collect(),
+                values: a.values.clone(),
+            })
+            .collect(),
+        sets: study
+            .sets()
+            .iter()
+            .zip(plan.maps())
+            .map(|(s, m)| SetDoc {
+                index: s.index,
+                dir: Study::set_dir(s.index),
+                values: s.values.clone(),
+                fingerprint: m.fingerprint().to_owned(),
+            })
+            .collect(),
+        cells: study.cells(),
+        fingerprint: plan.study_fingerprint(),
+    };
+    let columns = doc.columns();
+    let mut rows = Vec::new();
+    let mut worst = Vec::new();
+    for (set, report) in doc.sets.iter().zip(&reports) {
+        let values = doc.column_values(set);
+        rows.extend(report.bands.bands.iter().map(|b| StudyRow::of_band(set.index, values.clone(), b)));
+        worst
+            .extend(worst_band(&report.bands.bands).map(|b| StudyRow::of_band(set.index, values.clone(), b)));
+    }
+    let mut writer = RunWriter::begin(out, STUDY_RUN)?;
+    writer.bytes(STUDY_CSV, &study_table(&columns, &rows, true))?;
+    writer.bytes(WORST_CSV, &study_table(&columns, &worst, false))?;
+    writer.json(STUDY_JSON, &doc)?;
+    writer.finish(&doc.fingerprint)?;
+    Ok(StudyReport { study: doc, sets: reports })
 }

@@ -18,7 +18,7 @@ use crate::store::Store;
 use crate::{RatesSpec, SweepError};
 
 /// How the run that produced the checkpoints went, for summary.json's `run`.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct RunContext {
     /// When the run started.
     pub started: Instant,
@@ -28,6 +28,9 @@ pub struct RunContext {
     pub threads: usize,
     /// Units taken from checkpoints.
     pub resumed_units: usize,
+    /// The shards of a sharded run, by index (`judder merge`); None for an
+    /// unsharded run.
+    pub shards: Option<Vec<judder_results::ShardRunInfo>>,
 }
 
 /// What a map's merge wrote.
@@ -70,12 +73,8 @@ pub fn merge_map_with(
     let units: Vec<UnitId> = (0..m.units()).map(|index| UnitId { map, index }).collect();
     let strips = def.hot_spots().len();
     let thermal = matches!(def.rates(), RatesSpec::Thermal { .. });
-    begin_run(out, SWEEP_RUN)?;
-    let mut files = Vec::with_capacity(extra.len() + 4);
-    for (name, bytes) in extra {
-        judder_io::atomic_write(&out.join(name), bytes)?;
-        files.push(FileEntry::of_bytes(name, bytes));
-    }
+    // Streamed into temporary files, renamed into place after the last
+    // unit: a missing unit leaves the directory as it was.
     let mut roots_file = HashedFile::create(out, ROOTS_CSV)?;
     let mut map_file = HashedFile::create(out, GROWTH_MAP_CSV)?;
     let header: Vec<String> = std::iter::once("speed_hz".to_owned())
@@ -90,36 +89,57 @@ pub fn merge_map_with(
     let mut analysis = BandAnalysis::new(def);
     let mut work = WorkStats::default();
     let mut roots = 0;
-    for &unit in &units {
-        let global = m.first_unit() + unit.index;
-        let checkpoint = store
-            .load(plan, unit)
-            .ok_or_else(|| SweepError::MissingUnit { dir: store.dir().to_owned(), unit: global })?;
-        let rows = store.rows(plan, unit, &checkpoint)?;
-        roots_file.write(&rows)?;
-        roots += checkpoint.rows;
-        let result = &checkpoint.unit;
-        work.add(&result.stats);
-        let per_strip = result.cells.len() / strips;
-        let speeds = m.unit_speeds(unit.index);
-        let mut rate_rows = Vec::new();
-        for (j, k) in speeds.enumerate() {
-            let cells: Vec<&judder_results::Cell> =
-                (0..strips).map(|strip| &result.cells[strip * per_strip + j]).collect();
-            let rates = match def.rates() {
-                RatesSpec::Fixed { alpha, beta } => ThermalRates { alpha, beta },
-                RatesSpec::Thermal { .. } => {
-                    let [alpha, beta] = result.rates[j];
-                    rate_rows.push(RateRow { speed_hz: def.speeds().at(k), alpha, beta });
-                    ThermalRates { alpha, beta }
-                }
-            };
-            analysis.push(k, &cells, rates);
-            map_file.write(growth_map_row(def.speeds().at(k), &cells).as_bytes())?;
+    let mut consume = |loaded: Vec<LoadedUnit>| -> Result<(), SweepError> {
+        for LoadedUnit { unit, checkpoint, rows, growth_map } in loaded {
+            roots_file.write(&rows)?;
+            map_file.write(&growth_map)?;
+            roots += checkpoint.rows;
+            let result = &checkpoint.unit;
+            work.add(&result.stats);
+            let per_strip = result.cells.len() / strips;
+            let mut rate_rows = Vec::new();
+            for (j, k) in m.unit_speeds(unit.index).enumerate() {
+                let cells: Vec<&judder_results::Cell> =
+                    (0..strips).map(|strip| &result.cells[strip * per_strip + j]).collect();
+                let rates = match def.rates() {
+                    RatesSpec::Fixed { alpha, beta } => ThermalRates { alpha, beta },
+                    RatesSpec::Thermal { .. } => {
+                        let [alpha, beta] = result.rates[j];
+                        rate_rows.push(RateRow { speed_hz: def.speeds().at(k), alpha, beta });
+                        ThermalRates { alpha, beta }
+                    }
+                };
+                analysis.push(k, &cells, rates);
+            }
+            if let Some(file) = rates_file.as_mut() {
+                file.write(&rows_block(&rate_rows))?;
+            }
         }
-        if let Some(file) = rates_file.as_mut() {
-            file.write(&rows_block(&rate_rows))?;
-        }
+        Ok(())
+    };
+    // Units are loaded (read, checked, growth-map rows formatted) a batch
+    // at a time on the pool while the previous batch is written, so memory
+    // holds two batches whatever the grid.
+    let batches: Vec<&[UnitId]> =
+        units.chunks(LOAD_BATCH_PER_THREAD * rayon::current_num_threads()).collect();
+    let mut next = match batches.first() {
+        Some(batch) => load_units(plan, store, batch)?,
+        None => Vec::new(),
+    };
+    for k in 0..batches.len() {
+        let current = std::mem::take(&mut next);
+        let (written, loaded) = rayon::join(
+            || consume(current),
+            || batches.get(k + 1).map_or(Ok(Vec::new()), |batch| load_units(plan, store, batch)),
+        );
+        written?;
+        next = loaded?;
+    }
+    begin_run(out, SWEEP_RUN)?;
+    let mut files = Vec::with_capacity(extra.len() + 8);
+    for (name, bytes) in extra {
+        judder_io::atomic_write(&out.join(name), bytes)?;
+        files.push(FileEntry::of_bytes(name, bytes));
     }
     let bands_started = Instant::now();
     let crate::bands::BandsOutput { bands, stats: band_stats, sensitivities } = analysis.finish();
@@ -159,16 +179,64 @@ pub fn merge_map_with(
         counts: Counts { roots, work, bands: band_stats },
         run: RunInfo {
             wall_time_s: run.started.elapsed().as_secs_f64(),
-            grid_s: run.grid_s,
+            // A merge computes nothing (its own grid_s is 0): the grid took
+            // as long as its longest shard.
+            grid_s: match &run.shards {
+                Some(shards) => shards.iter().map(|s| s.grid_s).fold(run.grid_s, f64::max),
+                None => run.grid_s,
+            },
             bands_s,
             write_s: run.started.elapsed().as_secs_f64() - run.grid_s,
             threads: run.threads,
             resumed_units: run.resumed_units,
+            shards: run.shards,
         },
     };
     files.push(write_document(out, SUMMARY_JSON, &summary)?);
     finish_run(out, SWEEP_RUN, m.fingerprint(), files)?;
     Ok(MapReport { summary, bands: bands_file })
+}
+
+/// Units a merge loads at once per worker thread.
+const LOAD_BATCH_PER_THREAD: usize = 2;
+
+/// A unit read back for the merge.
+struct LoadedUnit {
+    unit: UnitId,
+    checkpoint: judder_results::Checkpoint,
+    /// Its block of roots.csv.
+    rows: Vec<u8>,
+    /// Its rows of growth_map.csv.
+    growth_map: Vec<u8>,
+}
+
+/// Loads `batch` on the current pool, in order: each unit's valid
+/// checkpoint, rows block and growth-map rows; the first unit (in order)
+/// without a valid checkpoint is an error.
+fn load_units(plan: &Plan, store: &Store, batch: &[UnitId]) -> Result<Vec<LoadedUnit>, SweepError> {
+    use rayon::prelude::*;
+    let loaded: Vec<Result<LoadedUnit, SweepError>> = batch
+        .par_iter()
+        .with_max_len(1)
+        .map(|&unit| {
+            let m = &plan.maps()[unit.map];
+            let global = m.first_unit() + unit.index;
+            let (checkpoint, rows) = store
+                .load_with_rows(plan, unit)?
+                .ok_or_else(|| SweepError::MissingUnit { dir: store.unit_dir(global), unit: global })?;
+            let strips = m.def().hot_spots().len();
+            let cells = &checkpoint.unit.cells;
+            let per_strip = cells.len() / strips;
+            let mut growth_map = Vec::new();
+            for (j, k) in m.unit_speeds(unit.index).enumerate() {
+                let at: Vec<&judder_results::Cell> =
+                    (0..strips).map(|strip| &cells[strip * per_strip + j]).collect();
+                growth_map.extend_from_slice(growth_map_row(m.def().speeds().at(k), &at).as_bytes());
+            }
+            Ok(LoadedUnit { unit, checkpoint, rows, growth_map })
+        })
+        .collect();
+    loaded.into_iter().collect()
 }
 
 /// A result file written atomically while its length and SHA-256 are

@@ -119,9 +119,141 @@ impl Plan {
         m.unit_speeds(unit.index).len() as u64 * m.def.hot_spots().len() as u64
     }
 
+    /// The units of one shard, in global order (see [`Shard`]).
+    pub fn shard_units(&self, shard: Shard) -> impl Iterator<Item = UnitId> + '_ {
+        (shard.index..self.units).step_by(shard.count).map(|global| self.unit(global))
+    }
+
+    /// The fingerprint of a study of these maps (study.json's): the SHA-256
+    /// of the maps' fingerprints, one a line.
+    pub fn study_fingerprint(&self) -> String {
+        let lines: Vec<&str> = self.maps.iter().map(|m| m.fingerprint.as_str()).collect();
+        judder_results::sha256_hex(lines.join("\n").as_bytes())
+    }
+
     /// Cells over all maps.
     pub fn cells(&self) -> u64 {
         self.maps.iter().map(|m| m.def.cells()).sum()
+    }
+}
+
+/// Most shards of one run.
+pub const MAX_SHARDS: usize = 100_000;
+
+/// One shard of a plan: shard `index` of `count`, 0 ≤ index < count.
+///
+/// Units are dealt round-robin by global index: shard I computes the units
+/// I, I + N, I + 2N, … of the plan (over every map of a study). Units are
+/// equal-sized (but for the last of each map), so the shards' cell counts
+/// differ by at most one unit (plus one short unit per map of a study);
+/// and since neighbouring units cost about the same while the cost per
+/// speed changes along the grid (in the thermal-rates mode it grows with
+/// the speed, the thermal model running f × t revolutions), dealing them
+/// round-robin balances the shards' time too, where contiguous blocks would
+/// give the last shard the most expensive speeds. The merge streams the
+/// units in order whatever the dealing, reading unit k from shard k mod N.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Shard {
+    index: usize,
+    count: usize,
+}
+
+impl Shard {
+    /// Shard `index` of `count`: needs 1 ≤ count ≤ [`MAX_SHARDS`] and
+    /// index < count.
+    pub fn new(index: usize, count: usize) -> Result<Self, String> {
+        if count == 0 {
+            return Err("the shard count N must be at least 1".to_owned());
+        }
+        if count > MAX_SHARDS {
+            return Err(format!("the shard count N = {count} is beyond {MAX_SHARDS}"));
+        }
+        if index >= count {
+            return Err(format!(
+                "shard index {index} is not below the shard count {count} (shards are 0 to N-1)"
+            ));
+        }
+        Ok(Self { index, count })
+    }
+
+    /// `I/N` as given to `--shard`.
+    pub fn parse(text: &str) -> Result<Self, String> {
+        let (i, n) = text.split_once('/').ok_or_else(|| format!("expected I/N (e.g. 0/4), got {text:?}"))?;
+        let number = |s: &str, what: &str| {
+            s.trim()
+                .parse::<usize>()
+                .map_err(|_| format!("{what} must be a whole number ≥ 0 in I/N, got {s:?}"))
+        };
+        Self::new(number(i, "the shard index I")?, number(n, "the shard count N")?)
+    }
+
+    /// The shard of a Slurm job-array task, from the variables Slurm sets
+    /// (`var` reads one): index = (SLURM_ARRAY_TASK_ID − SLURM_ARRAY_TASK_MIN)
+    /// / SLURM_ARRAY_TASK_STEP (1 when unset), count = SLURM_ARRAY_TASK_COUNT.
+    /// `--array=1-7:2` has the tasks 1, 3, 5, 7 (min 1, step 2, count 4):
+    /// shards 0 to 3. None when SLURM_ARRAY_TASK_ID is unset (not an array
+    /// task); an error when the variables do not describe an evenly spaced
+    /// array holding the task (a missing MIN or COUNT, a task off the step,
+    /// MAX not MIN + (COUNT − 1) × STEP).
+    pub fn from_slurm(var: impl Fn(&str) -> Option<String>) -> Result<Option<Self>, String> {
+        let Some(id) = var("SLURM_ARRAY_TASK_ID") else {
+            return Ok(None);
+        };
+        let number = |name: &str, text: &str| {
+            text.trim().parse::<usize>().map_err(|_| format!("{name}={text:?} is not a whole number ≥ 0"))
+        };
+        let required = |name: &str| {
+            var(name)
+                .ok_or_else(|| format!("SLURM_ARRAY_TASK_ID is set but {name} is not"))
+                .and_then(|text| number(name, &text))
+        };
+        let id = number("SLURM_ARRAY_TASK_ID", &id)?;
+        let min = required("SLURM_ARRAY_TASK_MIN")?;
+        let count = required("SLURM_ARRAY_TASK_COUNT")?;
+        let step = match var("SLURM_ARRAY_TASK_STEP") {
+            Some(text) => number("SLURM_ARRAY_TASK_STEP", &text)?,
+            None => 1,
+        };
+        let context = || {
+            format!(
+                "SLURM_ARRAY_TASK_ID={id}, _MIN={min}, _STEP={step}, _COUNT={count}: not an evenly spaced \
+                 job array holding this task"
+            )
+        };
+        if step == 0 || id < min || (id - min) % step != 0 {
+            return Err(context());
+        }
+        if let Some(max) = var("SLURM_ARRAY_TASK_MAX") {
+            let max = number("SLURM_ARRAY_TASK_MAX", &max)?;
+            let last =
+                count.checked_sub(1).and_then(|c| c.checked_mul(step)).and_then(|d| d.checked_add(min));
+            if last != Some(max) {
+                return Err(format!("{} (_MAX={max})", context()));
+            }
+        }
+        Self::new((id - min) / step, count).map(Some).map_err(|e| format!("{}: {e}", context()))
+    }
+
+    /// Index I of the shard.
+    pub fn index(&self) -> usize {
+        self.index
+    }
+
+    /// Number N of shards.
+    pub fn count(&self) -> usize {
+        self.count
+    }
+
+    /// The shard (index) of the unit with global index `global` among
+    /// `count` shards.
+    pub fn owner(global: usize, count: usize) -> usize {
+        global % count
+    }
+}
+
+impl std::fmt::Display for Shard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
     }
 }
 

@@ -14,6 +14,7 @@ use std::path::{Path, PathBuf};
 
 use judder_det::{DEFAULT_SIGMA_RANGE, MAX_HOT_SPOTS, Region};
 use judder_io::ParamsDocument;
+use judder_io::strict::number_value;
 use judder_model::{Params, ThermalRates, Vehicle};
 pub use judder_results::RatesSpec;
 use serde::{Deserialize, Serialize};
@@ -71,7 +72,7 @@ pub struct SweepFile {
     pub region: SigmaRange,
     /// Growth rate above which a band counts as dangerous, 1/s (default 0:
     /// every unstable band).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "threshold")]
     pub threshold_growth_per_s: Option<f64>,
     /// The vehicle, for road speeds (`{"rolling_radius_m": 0.31}`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -83,6 +84,10 @@ pub struct SweepFile {
     /// with each parameter.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sensitivity: Option<bool>,
+}
+
+fn threshold<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    judder_io::strict::optional_number(d, "threshold_growth_per_s")
 }
 
 fn default_name() -> String {
@@ -157,10 +162,12 @@ impl<'de> Deserialize<'de> for SpeedAxis {
                 while let Some(key) = map.next_key::<String>()? {
                     object.key(&key, &mut seen)?;
                     match key.as_str() {
-                        "from" => from = Some(map.next_value::<f64>()?),
-                        "to" => to = Some(map.next_value::<f64>()?),
-                        "step" => step = Some(map.next_value::<f64>()?),
-                        _ => values = Some(map.next_value::<Vec<f64>>()?),
+                        "from" => from = Some(number_value(&mut map, "speed_hz.from")?),
+                        "to" => to = Some(number_value(&mut map, "speed_hz.to")?),
+                        "step" => step = Some(number_value(&mut map, "speed_hz.step")?),
+                        _ => {
+                            values = Some(map.next_value_seed(judder_io::strict::Numbers("speed_hz.values"))?)
+                        }
                     }
                 }
                 match (from, to, step, values) {
@@ -190,7 +197,7 @@ impl<'de> Deserialize<'de> for HotSpotAxis {
                 let (mut from, mut to) = (None, None);
                 while let Some(key) = map.next_key::<String>()? {
                     object.key(&key, &mut seen)?;
-                    let value: f64 = map.next_value()?;
+                    let value = number_value(&mut map, &format!("hot_spots.{key}"))?;
                     if value.fract() != 0.0 || value.abs() > 1e15 {
                         return Err(serde::de::Error::custom(format!(
                             "hot_spots.{key} must be a whole number, got {value}"
@@ -433,6 +440,16 @@ pub enum Run {
     Study(Box<crate::Study>),
 }
 
+impl Run {
+    /// The plan of the run: one map, or one per set of a study.
+    pub fn plan(&self) -> crate::Plan {
+        match self {
+            Run::Sweep(def) => crate::Plan::single((**def).clone()),
+            Run::Study(study) => crate::study_plan(study),
+        }
+    }
+}
+
 /// Changes to a sweep file's parameters from the command line: a parameter
 /// file that replaces the file's own (`--params`), then single parameters
 /// (`--set KEY=VALUE`; `rates.*` set fixed rates).
@@ -458,11 +475,118 @@ pub fn load_run(path: &Path, overrides: &Overrides) -> Result<Run, SweepError> {
 /// `overrides` applied; `origin` names it in errors and `base` is the
 /// directory `params_file` is relative to.
 pub fn parse_run(text: &str, origin: &str, base: &Path, overrides: &Overrides) -> Result<Run, SweepError> {
-    let (file, def, doc) = parse_file_with(text, origin, base, overrides)?;
-    if file.vary.is_none() {
-        return Ok(Run::Sweep(Box::new(def)));
+    RunSource::parse(text, origin, base, overrides)?.resolve()
+}
+
+/// A sweep file as read, before it is resolved into a [`Run`]: the file with
+/// the command-line overrides applied, the parameter document it gives
+/// (inline, from its `params_file` or from `--params`/`--set`) and the
+/// SHA-256 of its bytes. A shard records these (`shard.json`), so that
+/// `judder merge` resolves the same run without the sweep file or a
+/// parameter file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunSource {
+    file: SweepFile,
+    params: ParamsDocument,
+    file_sha256: String,
+    origin: String,
+    params_origin: String,
+}
+
+impl RunSource {
+    /// Reads a sweep file and applies `overrides`.
+    pub fn load(path: &Path, overrides: &Overrides) -> Result<Self, SweepError> {
+        let text = read_sweep_text(path)?;
+        let base = path.parent().unwrap_or(Path::new("."));
+        Self::parse(&text, &path.display().to_string(), base, overrides)
     }
-    crate::study::resolve_study(file, text, origin, def, doc).map(|study| Run::Study(Box::new(study)))
+
+    /// Parses sweep-file text and applies `overrides`; `origin` names it in
+    /// errors and `base` is the directory `params_file` is relative to.
+    pub fn parse(text: &str, origin: &str, base: &Path, overrides: &Overrides) -> Result<Self, SweepError> {
+        let invalid = |message: String| SweepError::Invalid { origin: origin.to_owned(), message };
+        let mut file: SweepFile =
+            judder_io::strict::from_object_str(text).map_err(|e| invalid(e.to_string()))?;
+        apply_overrides(&mut file, base, overrides).map_err(|e| match e {
+            SweepError::Invalid { message, .. } => invalid(message),
+            other => other,
+        })?;
+        let params = match (&file.params, &file.params_file) {
+            (Some(_), Some(_)) => {
+                return Err(invalid("give either `params` or `params_file`, not both".into()));
+            }
+            (Some(doc), None) => doc.clone(),
+            (None, Some(rel)) => judder_io::load_document(&base.join(rel))?,
+            (None, None) => ParamsDocument::default(),
+        };
+        let params_origin = match &file.params_file {
+            Some(rel) => base.join(rel).display().to_string(),
+            None => format!("{origin}: params"),
+        };
+        Ok(Self {
+            file,
+            params,
+            file_sha256: hex(&Sha256::digest(text.as_bytes())),
+            origin: origin.to_owned(),
+            params_origin,
+        })
+    }
+
+    /// The source recorded as [`Self::file`] (as JSON), [`Self::params`] and
+    /// [`Self::file_sha256`]; `origin` names the record in errors.
+    pub fn from_parts(
+        definition: &serde_json::Value,
+        params: ParamsDocument,
+        file_sha256: &str,
+        origin: &str,
+    ) -> Result<Self, SweepError> {
+        let file: SweepFile = judder_io::strict::from_object_str(&definition.to_string())
+            .map_err(|e| SweepError::Invalid { origin: origin.to_owned(), message: e.to_string() })?;
+        Ok(Self {
+            file,
+            params,
+            file_sha256: file_sha256.to_owned(),
+            origin: origin.to_owned(),
+            params_origin: format!("{origin}: params"),
+        })
+    }
+
+    /// The sweep file as resolved: the command-line overrides applied.
+    pub fn file(&self) -> &SweepFile {
+        &self.file
+    }
+
+    /// The file's parameter document, before any parameter axis.
+    pub fn params(&self) -> &ParamsDocument {
+        &self.params
+    }
+
+    /// SHA-256 of the sweep file's bytes, hex.
+    pub fn file_sha256(&self) -> &str {
+        &self.file_sha256
+    }
+
+    /// Resolves and validates the run: one sweep, or a study of one per
+    /// parameter set.
+    pub fn resolve(&self) -> Result<Run, SweepError> {
+        let def = self.definition()?;
+        if self.file.vary.is_none() {
+            return Ok(Run::Sweep(Box::new(def)));
+        }
+        crate::study::resolve_study(
+            self.file.clone(),
+            &self.file_sha256,
+            &self.origin,
+            def,
+            self.params.clone(),
+        )
+        .map(|study| Run::Study(Box::new(study)))
+    }
+
+    /// The definition of the file, ignoring `vary`.
+    fn definition(&self) -> Result<SweepDefinition, SweepError> {
+        resolve_definition(&self.file, &self.params, &self.file_sha256, &self.origin, &self.params_origin)
+    }
 }
 
 fn read_sweep_text(path: &Path) -> Result<String, SweepError> {
@@ -484,11 +608,6 @@ pub fn load_sweep(path: &Path) -> Result<SweepDefinition, SweepError> {
 pub fn paper_sweep() -> SweepDefinition {
     parse_sweep(PAPER_SWEEP, "built-in paper-fig6.json", Path::new("."))
         .expect("the embedded paper sweep is valid")
-}
-
-/// SHA-256 of text, hex.
-pub(crate) fn sha256_hex(text: &str) -> String {
-    hex(&Sha256::digest(text.as_bytes()))
 }
 
 /// Parses and resolves sweep-file text without parameter axes (a file with
@@ -522,25 +641,24 @@ fn parse_file_with(
     base: &Path,
     overrides: &Overrides,
 ) -> Result<(SweepFile, SweepDefinition, ParamsDocument), SweepError> {
+    let source = RunSource::parse(text, origin, base, overrides)?;
+    let def = source.definition()?;
+    Ok((source.file, def, source.params))
+}
+
+/// Validates a sweep file with its parameter document `doc` into a
+/// definition (ignoring `vary`).
+fn resolve_definition(
+    file: &SweepFile,
+    doc: &ParamsDocument,
+    file_sha256: &str,
+    origin: &str,
+    params_origin: &str,
+) -> Result<SweepDefinition, SweepError> {
     let invalid = |message: String| SweepError::Invalid { origin: origin.to_owned(), message };
-    let mut file: SweepFile = judder_io::strict::from_object_str(text).map_err(|e| invalid(e.to_string()))?;
-    apply_overrides(&mut file, base, overrides).map_err(|e| match e {
-        SweepError::Invalid { message, .. } => invalid(message),
-        other => other,
-    })?;
-    let doc = match (&file.params, &file.params_file) {
-        (Some(_), Some(_)) => return Err(invalid("give either `params` or `params_file`, not both".into())),
-        (Some(doc), None) => doc.clone(),
-        (None, Some(rel)) => judder_io::load_document(&base.join(rel))?,
-        (None, None) => ParamsDocument::default(),
-    };
-    let params = doc.resolve().map_err(|source| judder_io::IoError::Param {
-        origin: match &file.params_file {
-            Some(rel) => base.join(rel).display().to_string(),
-            None => format!("{origin}: params"),
-        },
-        source,
-    })?;
+    let params = doc
+        .resolve()
+        .map_err(|source| judder_io::IoError::Param { origin: params_origin.to_owned(), source })?;
     if file.name.is_empty()
         || file.name.contains(['/', '\\'])
         || file.name == "."
@@ -605,7 +723,7 @@ fn parse_file_with(
         vehicle,
         sensitivity: file.sensitivity.unwrap_or(false),
         name: file.name.clone(),
-        file_sha256: hex(&Sha256::digest(text.as_bytes())),
+        file_sha256: file_sha256.to_owned(),
         params,
         speeds,
         hot_spots,
@@ -613,7 +731,7 @@ fn parse_file_with(
         sigma_range: (r.sigma_min, r.sigma_max),
         file: file.clone(),
     };
-    Ok((file, def, doc))
+    Ok(def)
 }
 
 /// Applies command-line overrides to a parsed sweep file: the parameter

@@ -8,6 +8,9 @@
 //! rewritten from its checkpoint's cells.
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use sha2::{Digest, Sha256};
 
 use judder_model::Branch;
 use judder_results::{Checkpoint, RootRow, UnitResult, rows_block};
@@ -24,10 +27,22 @@ pub const CHECKPOINT_DIR: &str = ".partial";
 /// ~10^2 evaluations per cell over at most 640 000 cells.
 pub const MAX_UNIT_WORK: u64 = 1 << 39;
 
-/// A directory of unit checkpoints.
+/// Name of the directory of a sharded run's shards inside an output
+/// directory: shard I is `DIR/shards/I/`.
+pub const SHARDS_DIR: &str = "shards";
+
+/// A directory of unit checkpoints, or the view of a sharded run's shards
+/// as one store (for the merge).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Store {
     dir: PathBuf,
+    /// The shard count of a view of `dir` = `DIR/shards`: unit k lies in
+    /// the store of shard k mod N, `DIR/shards/(k mod N)/.partial`.
+    shards: Option<usize>,
+    /// SHA-256 of each unit's checkpoint file (by global index) as
+    /// [`Self::verify`] found it valid: a file with these bytes is not
+    /// checked again ([`Self::with_verified`]).
+    verified: Option<Arc<Vec<[u8; 32]>>>,
 }
 
 fn write_error(path: &Path, source: std::io::Error) -> SweepError {
@@ -37,22 +52,47 @@ fn write_error(path: &Path, source: std::io::Error) -> SweepError {
 impl Store {
     /// The store of the output directory `out`: `out/.partial`.
     pub fn in_dir(out: &Path) -> Self {
-        Self { dir: out.join(CHECKPOINT_DIR) }
+        Self { dir: out.join(CHECKPOINT_DIR), shards: None, verified: None }
     }
 
-    /// The checkpoint directory.
+    /// The directory of shard `index` of a sharded run into `out`:
+    /// `out/shards/index/` (its store is [`Store::in_dir`] of it).
+    pub fn shard_dir(out: &Path, index: usize) -> PathBuf {
+        out.join(SHARDS_DIR).join(index.to_string())
+    }
+
+    /// The stores of the `count` shards of a sharded run into `out` seen as
+    /// one: unit k is read from (and, when its rows file must be formatted
+    /// again, written to) the store of shard k mod `count`. For the merge;
+    /// [`Self::prepare`] and [`Self::remove`] are not for a view.
+    pub fn sharded(out: &Path, count: usize) -> Self {
+        Self { dir: out.join(SHARDS_DIR), shards: Some(count.max(1)), verified: None }
+    }
+
+    /// The checkpoint directory (of a view: `DIR/shards`).
     pub fn dir(&self) -> &Path {
         &self.dir
     }
 
+    /// The checkpoint directory that holds the unit with global index
+    /// `global`.
+    pub fn unit_dir(&self, global: usize) -> PathBuf {
+        match self.shards {
+            None => self.dir.clone(),
+            Some(count) => {
+                self.dir.join(crate::plan::Shard::owner(global, count).to_string()).join(CHECKPOINT_DIR)
+            }
+        }
+    }
+
     /// Path of the checkpoint of the unit with global index `global`.
     pub fn checkpoint_path(&self, global: usize) -> PathBuf {
-        self.dir.join(format!("unit-{global:06}.json"))
+        self.unit_dir(global).join(format!("unit-{global:06}.json"))
     }
 
     /// Path of the roots.csv rows of the unit with global index `global`.
     pub fn rows_path(&self, global: usize) -> PathBuf {
-        self.dir.join(format!("unit-{global:06}.csv"))
+        self.unit_dir(global).join(format!("unit-{global:06}.csv"))
     }
 
     /// Makes the store ready for a run: with `resume`, keeps what is there;
@@ -81,7 +121,8 @@ impl Store {
     ) -> Result<(), SweepError> {
         let map = &plan.maps()[unit.map];
         let global = map.first_unit() + unit.index;
-        std::fs::create_dir_all(&self.dir).map_err(|e| write_error(&self.dir, e))?;
+        let dir = self.unit_dir(global);
+        std::fs::create_dir_all(&dir).map_err(|e| write_error(&dir, e))?;
         judder_io::atomic_write_unsynced(&self.rows_path(global), rows)?;
         let checkpoint = Checkpoint::new(map.fingerprint(), result.clone(), rows, count);
         let text = serde_json::to_string(&checkpoint).expect("checkpoints serialise");
@@ -98,11 +139,68 @@ impl Store {
     /// copies a rows file whose SHA-256 matches); None otherwise, so that
     /// the unit is recomputed. Never panics on a damaged file.
     pub fn load(&self, plan: &Plan, unit: UnitId) -> Option<Checkpoint> {
-        let map = &plan.maps()[unit.map];
-        let global = map.first_unit() + unit.index;
+        let global = plan.maps()[unit.map].first_unit() + unit.index;
         let bytes =
             judder_io::read_capped(&self.checkpoint_path(global), judder_results::MAX_JSON_BYTES).ok()?;
-        let checkpoint: Checkpoint = serde_json::from_slice(&bytes).ok()?;
+        if let Some(verified) = &self.verified
+            && verified.get(global) == Some(&Sha256::digest(&bytes).into())
+        {
+            return serde_json::from_slice(&bytes).ok();
+        }
+        Self::check(plan, unit, &bytes).map(|(checkpoint, _)| checkpoint)
+    }
+
+    /// [`Self::load`] with the unit's rows block ([`Self::rows`]): the
+    /// block formatted by the checks, or (for a checkpoint verified before)
+    /// the rows file when its checksum matches. Ok(None) when the unit has
+    /// no valid checkpoint.
+    pub fn load_with_rows(
+        &self,
+        plan: &Plan,
+        unit: UnitId,
+    ) -> Result<Option<(Checkpoint, Vec<u8>)>, SweepError> {
+        let global = plan.maps()[unit.map].first_unit() + unit.index;
+        let Ok(bytes) = judder_io::read_capped(&self.checkpoint_path(global), judder_results::MAX_JSON_BYTES)
+        else {
+            return Ok(None);
+        };
+        if let Some(verified) = &self.verified
+            && verified.get(global) == Some(&Sha256::digest(&bytes).into())
+        {
+            let Ok(checkpoint) = serde_json::from_slice(&bytes) else {
+                return Ok(None);
+            };
+            let rows = self.rows(plan, unit, &checkpoint)?;
+            return Ok(Some((checkpoint, rows)));
+        }
+        Ok(Self::check(plan, unit, &bytes))
+    }
+
+    /// As [`Self::load`], returning the SHA-256 of the valid checkpoint's
+    /// file instead, for [`Self::with_verified`].
+    pub fn verify(&self, plan: &Plan, unit: UnitId) -> Option<[u8; 32]> {
+        let global = plan.maps()[unit.map].first_unit() + unit.index;
+        let bytes =
+            judder_io::read_capped(&self.checkpoint_path(global), judder_results::MAX_JSON_BYTES).ok()?;
+        Self::check(plan, unit, &bytes).map(|_| Sha256::digest(&bytes).into())
+    }
+
+    /// The same store, trusting the checkpoint files whose SHA-256 is
+    /// `digests[global index]` as found by [`Self::verify`] (one per unit
+    /// of the plan): [`Self::load`] then only parses them. A merge checks
+    /// every unit once before it writes anything, and does not pay for the
+    /// checks again; a file changed since is checked in full.
+    pub fn with_verified(mut self, digests: Vec<[u8; 32]>) -> Self {
+        self.verified = Some(Arc::new(digests));
+        self
+    }
+
+    /// The checkpoint in `bytes` if it is valid for `unit` (see
+    /// [`Self::load`]), with its rows block.
+    fn check(plan: &Plan, unit: UnitId, bytes: &[u8]) -> Option<(Checkpoint, Vec<u8>)> {
+        let map = &plan.maps()[unit.map];
+        let global = map.first_unit() + unit.index;
+        let checkpoint: Checkpoint = serde_json::from_slice(bytes).ok()?;
         let result = &checkpoint.unit;
         let def = map.def();
         let speeds = map.unit_speeds(unit.index);
@@ -155,7 +253,7 @@ impl Store {
         }
         let (rows, count) = unit_rows(plan, unit, result);
         (count == checkpoint.rows && judder_results::sha256_hex(&rows) == checkpoint.rows_sha256)
-            .then_some(checkpoint)
+            .then_some((checkpoint, rows))
     }
 
     /// The rows block of a loaded unit: the file written with it when its

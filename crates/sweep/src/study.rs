@@ -210,17 +210,24 @@ impl Study {
     }
 }
 
-/// The values of a range axis.
+/// Significant digits of the interior values of a range axis: enough for
+/// any design study, few enough that a log range from 20 to 160 in 4 steps
+/// reads 20, 40, 80, 160 rather than 39.99999999999998.
+const RANGE_DIGITS: usize = 12;
+
+/// The values of a range axis: the ends as given, interior values rounded
+/// to [`RANGE_DIGITS`] significant digits.
 fn range_values(from: f64, to: f64, steps: u32, scale: Scale) -> Vec<f64> {
     let last = steps - 1;
+    let rounded = |x: f64| format!("{x:.*e}", RANGE_DIGITS - 1).parse().unwrap_or(x);
     (0..steps)
         .map(|k| {
             let t = f64::from(k) / f64::from(last);
             match (k, scale) {
                 (0, _) => from,
                 (k, _) if k == last => to,
-                (_, Scale::Linear) => from + (to - from) * t,
-                (_, Scale::Log) => (from.ln() + (to.ln() - from.ln()) * t).exp(),
+                (_, Scale::Linear) => rounded(from + (to - from) * t),
+                (_, Scale::Log) => rounded((from.ln() + (to.ln() - from.ln()) * t).exp()),
             }
         })
         .collect()
@@ -292,7 +299,7 @@ fn resolve_axis(spec: &AxisSpec, index: usize, rates: RatesSpec) -> Result<Axis,
 /// parameter document the file gives (inline or from its params_file).
 pub(crate) fn resolve_study(
     file: SweepFile,
-    text: &str,
+    file_sha256: &str,
     origin: &str,
     base: SweepDefinition,
     base_doc: ParamsDocument,
@@ -331,7 +338,7 @@ pub(crate) fn resolve_study(
         }
         sets.push(resolve_set(&file, origin, &base, &base_doc, &axes, index, values).map_err(invalid)?);
     }
-    Ok(Study { name: base.name().to_owned(), file_sha256: crate::spec::sha256_hex(text), file, axes, sets })
+    Ok(Study { name: base.name().to_owned(), file_sha256: file_sha256.to_owned(), file, axes, sets })
 }
 
 fn resolve_set(
@@ -390,7 +397,15 @@ mod tests {
     fn range_axes() {
         assert_eq!(range_values(1.0, 3.0, 3, Scale::Linear), vec![1.0, 2.0, 3.0]);
         let log = range_values(10.0, 1000.0, 3, Scale::Log);
-        assert!((log[1] - 100.0).abs() < 1e-9);
-        assert_eq!(log[2], 1000.0);
+        assert_eq!(log, vec![10.0, 100.0, 1000.0]);
+        // Interior values are rounded to 12 significant digits: exact where
+        // the decimal value is short, within 1e-12 relative otherwise.
+        assert_eq!(range_values(20.0, 160.0, 4, Scale::Log), vec![20.0, 40.0, 80.0, 160.0]);
+        assert_eq!(range_values(0.0, 0.3, 4, Scale::Linear), vec![0.0, 0.1, 0.2, 0.3]);
+        let ki = range_values(3e6, 1.5e7, 7, Scale::Log);
+        for (k, v) in ki.iter().enumerate() {
+            let exact = 3e6 * 5f64.powf(k as f64 / 6.0);
+            assert!((v - exact).abs() <= 5e-12 * exact, "{v} vs {exact}");
+        }
     }
 }

@@ -1,5 +1,6 @@
 //! Reading the result files of a directory, through `judder-results`.
 
+mod boundary;
 mod sim;
 mod study;
 mod sweep;
@@ -7,9 +8,11 @@ mod thermal;
 
 use std::path::{Path, PathBuf};
 
+pub use boundary::BoundaryData;
 use judder_model::Vehicle;
 use judder_results::{
-    ROOTS_CSV, ResultsError, SIMULATION_JSON, STUDY_JSON, SpeedScale, SpeedUnit, THERMAL_CSV, WAVEFORM_CSV,
+    BOUNDARY_JSON, ROOTS_CSV, ResultsError, SIMULATION_JSON, STUDY_JSON, SpeedScale, SpeedUnit, THERMAL_CSV,
+    WAVEFORM_CSV,
 };
 pub use sim::SimData;
 pub(crate) use study::set_dir;
@@ -34,6 +37,8 @@ pub struct Results {
     pub sim: Option<SimData>,
     /// A parameter study's results (study.json and its companions).
     pub study: Option<StudyData>,
+    /// A stability boundary (boundary.json, boundary.csv).
+    pub boundary: Option<BoundaryData>,
 }
 
 impl Results {
@@ -59,15 +64,16 @@ impl Results {
         let thermal = if present(THERMAL_CSV) { Some(ThermalData::load(dir)?) } else { None };
         let sim = if present(WAVEFORM_CSV) { Some(SimData::load(dir)?) } else { None };
         let study = if present(STUDY_JSON) { Some(StudyData::load(dir)?) } else { None };
-        if sweep.is_none() && thermal.is_none() && sim.is_none() && study.is_none() {
+        let boundary = if present(BOUNDARY_JSON) { Some(BoundaryData::load(dir)?) } else { None };
+        if sweep.is_none() && thermal.is_none() && sim.is_none() && study.is_none() && boundary.is_none() {
             return Err(ChartError::NoResults { dir: dir.to_owned() });
         }
-        Ok(Self { dir: dir.to_owned(), sweep, thermal, sim, study })
+        Ok(Self { dir: dir.to_owned(), sweep, thermal, sim, study, boundary })
     }
 
     /// The vehicle of the results (rolling radius, for road speeds): the
     /// sweep's, else the thermal run's or the simulation's parameters', else
-    /// a study's first set's.
+    /// a study's first set's, else a boundary's parameters'.
     pub fn vehicle(&self) -> Option<Vehicle> {
         let sweep = self.sweep.as_ref().and_then(|s| s.vehicle);
         let thermal = || self.thermal.as_ref().and_then(|t| t.doc.as_ref()).and_then(|d| d.params.vehicle());
@@ -76,7 +82,8 @@ impl Results {
             let first = self.study.as_ref().and_then(|s| s.sets.first());
             first.and_then(|set| set.summary.vehicle.as_ref().map(|v| v.0))
         };
-        sweep.or_else(thermal).or_else(sim).or_else(study)
+        let boundary = || self.boundary.as_ref().and_then(|b| b.doc.params.vehicle());
+        sweep.or_else(thermal).or_else(sim).or_else(study).or_else(boundary)
     }
 
     /// The scale that shows this directory's speeds in `unit`; km/h needs

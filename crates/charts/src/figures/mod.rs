@@ -8,7 +8,8 @@
 //! is uncertified), and both the drawing and the caption's sentences come
 //! from that model.
 
-mod common;
+mod boundary;
+pub(crate) mod common;
 mod sim;
 mod study;
 mod sweep;
@@ -197,6 +198,7 @@ pub(crate) enum Kind<'a> {
     HotSpots(&'a SimData, Ctx),
     StudyLines(Box<study::LinesModel<'a>>),
     StudyMap(Box<study::MapModel<'a>>),
+    Boundary(Box<boundary::BoundaryModel<'a>>),
 }
 
 impl Kind<'_> {
@@ -239,6 +241,7 @@ impl Kind<'_> {
             Kind::HotSpots(d, _) => sim::hot_spots(root, title, d),
             Kind::StudyLines(model) => study::lines(root, title, model, tips),
             Kind::StudyMap(model) => study::map(root, title, model, tips),
+            Kind::Boundary(model) => boundary::boundary(root, title, model, tips),
         }
     }
 
@@ -283,6 +286,7 @@ impl Kind<'_> {
             }
             Kind::StudyLines(model) => model.vars(),
             Kind::StudyMap(model) => model.vars(),
+            Kind::Boundary(model) => model.vars(),
         }
     }
 }
@@ -317,7 +321,7 @@ fn shown(r: &Results, setup: Setup) -> Option<Shown<'_>> {
 /// Every chart, in report order: the sweep charts (Fig. 6, stability maps,
 /// Campbell diagram, root locus, and the thermal rates of a thermal-rates
 /// sweep), the thermal run (Figs. 2–4 and the rates per revolution), the
-/// simulation (Figs. 7–10), the study charts.
+/// simulation (Figs. 7–10), the study charts, the stability boundary.
 const FIGURES: &[Entry] = &[
     Entry {
         name: "fig6-growth",
@@ -493,6 +497,18 @@ const FIGURES: &[Entry] = &[
         caption: "Heat map of each set's worst peak growth σω (worst.csv: the most dangerous band of the \
                   set, any hot-spot number and series) over {x_name} and {y_name}{log}; each cell names its \
                   band where it fits. {scale} {contour}",
+    },
+    Entry {
+        name: "boundary",
+        per_branch: false,
+        draws: |r, s| {
+            Some(Kind::Boundary(Box::new(boundary::BoundaryModel::new(r.boundary.as_ref()?, s.ctx))))
+        },
+        title: "Stability boundary of n = {n}, {branch} root: {param} vs speed",
+        caption: "Where the {branch} root of n = {n} hot spots is unstable (shaded) in the plane of the \
+                  {speed_axis} and {key} from {from} to {to}. The black {curves} of σ = 0, traced by \
+                  pseudo-arclength continuation, are the critical speeds at every value. {folds}{base}\
+                  {unknown}",
     },
 ];
 

@@ -354,6 +354,7 @@ impl SweepFixture {
                 write_s: 0.02,
                 threads: 1,
                 resumed_units: 0,
+                shards: None,
             },
         };
         run.json(SUMMARY_JSON, &summary).unwrap();
@@ -769,4 +770,77 @@ pub fn texts(svg: &str) -> Vec<(f64, f64, String, String)> {
             (num("x"), num("y"), fill, n.text().unwrap_or("").trim().to_owned())
         })
         .collect()
+}
+
+/// A boundary over ki ∈ [3e6, 1.5e7] N/m, 10–100 Hz: an onset line from
+/// 35 Hz (ki = 3e6) to 50 Hz (ki = 1.5e7), unstable above it, and a U
+/// opening upwards with its fold at (70 Hz, 8e6 N/m): onset on its left
+/// arm, end on its right arm, a band between them above the fold.
+pub fn boundary_into(dir: &Path, points_in_json: Option<usize>) {
+    let (a, b) = (3e6, 1.5e7);
+    let onset = |ki: f64| 35.0 + 15.0 * (ki - a) / (b - a);
+    let mut rows = Vec::new();
+    for j in 0..=40 {
+        let ki = a + (b - a) * f64::from(j) / 40.0;
+        rows.push(judder_results::BoundaryRow {
+            param_value: ki,
+            speed_hz: onset(ki),
+            branch: "anti-phase".into(),
+            side: "above".into(),
+            curve: 0,
+        });
+    }
+    // The U: ki = 8e6 + 2e4·(f − 70)², f from 55 to 85 Hz.
+    let u = |f: f64| 8e6 + 2e4 * (f - 70.0) * (f - 70.0);
+    for j in 0..=60 {
+        let f = 55.0 + 0.5 * f64::from(j);
+        let side = if f < 70.0 { "below" } else { "above" };
+        rows.push(judder_results::BoundaryRow {
+            param_value: u(f),
+            speed_hz: f,
+            branch: "anti-phase".into(),
+            side: side.into(),
+            curve: 1,
+        });
+    }
+    let shading = (0..=120)
+        .map(|j| {
+            let ki = a + (b - a) * f64::from(j) / 120.0;
+            let mut unstable = vec![[onset(ki), 100.0]];
+            if ki > 8e6 {
+                // Inside the U the root is stable: its arms cut the band.
+                let half = ((ki - 8e6) / 2e4).sqrt();
+                unstable = vec![[onset(ki), 70.0 - half], [70.0 + half, 100.0]];
+            }
+            judder_results::ShadingDoc { param_value: ki, unstable_hz: Some(unstable) }
+        })
+        .collect();
+    let doc = judder_results::BoundaryDoc {
+        schema_version: judder_results::BOUNDARY_SCHEMA_VERSION,
+        program: "judder test".into(),
+        hot_spots: 10,
+        branch: "anti-phase".into(),
+        param: "mechanical.ki".into(),
+        unit: "N/m".into(),
+        range: [a, b],
+        base_value: Some(6.62e6),
+        speed_range_hz: [10.0, 100.0],
+        params: ParamsDocument::full(&Params::paper()),
+        rates: [1.0, 1.0],
+        curves: vec![
+            judder_results::CurveDoc {
+                points: points_in_json.unwrap_or(41),
+                ends: ["box".into(), "box".into()],
+            },
+            judder_results::CurveDoc { points: 61, ends: ["box".into(), "box".into()] },
+        ],
+        folds: vec![judder_results::FoldDoc { param_value: 8e6, speed_hz: 70.0 }],
+        slices: Vec::new(),
+        shading,
+        wall_time_s: 0.1,
+    };
+    let mut run = RunWriter::begin(dir, judder_results::BOUNDARY_RUN).unwrap();
+    run.csv(judder_results::BOUNDARY_CSV, &rows).unwrap();
+    run.json(judder_results::BOUNDARY_JSON, &doc).unwrap();
+    run.finish("test boundary").unwrap();
 }

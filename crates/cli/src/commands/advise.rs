@@ -12,6 +12,7 @@ use judder_sweep::SweepDefinition;
 
 use super::print_json;
 use crate::failure::{Failure, InputContext};
+use crate::output::{out, outln};
 use crate::table::Table;
 
 /// Which single-parameter changes help a finished sweep's most dangerous bands most.
@@ -45,8 +46,8 @@ pub struct Args {
     /// Of a study: advise on set N (its index in study.csv).
     #[arg(long = "set", value_name = "N")]
     set: Option<usize>,
-    /// Worker threads. Default: one per core.
-    #[arg(long, value_name = "N", default_value_t = 0, hide_default_value = true)]
+    #[arg(long, value_name = "N", default_value_t = 0, hide_default_value = true,
+          value_parser = super::parse_threads, help = super::THREADS_HELP)]
     threads: usize,
     /// Print the advice as JSON.
     #[arg(long)]
@@ -109,8 +110,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     if args.json {
         return print_json(&advice);
     }
-    print_advice(&advice);
-    Ok(())
+    print_advice(&advice)
 }
 
 fn signed(x: f64) -> String {
@@ -129,37 +129,36 @@ fn check(predicted: Option<f64>, actual: Option<f64>, off: bool) -> String {
     }
 }
 
-fn print_advice(advice: &Advice) {
+fn print_advice(advice: &Advice) -> Result<(), Failure> {
     if advice.bands.is_empty() {
-        println!(
+        return outln!(
             "No band's growth exceeds {} 1/s: nothing to stabilise.",
             engineering(advice.threshold_growth_per_s, 4)
         );
-        return;
     }
     for (i, band) in advice.bands.iter().enumerate() {
         if i > 0 {
-            println!();
+            outln!()?;
         }
-        print_band(band);
+        print_band(band)?;
     }
+    Ok(())
 }
 
-fn print_band(band: &BandAdvice) {
+fn print_band(band: &BandAdvice) -> Result<(), Failure> {
     let onset =
         band.onset_hz.map_or("from below the grid".to_owned(), |f| format!("from {} Hz", engineering(f, 6)));
-    println!(
+    outln!(
         "N = {} {}: peak growth {} 1/s at {} Hz, unstable {onset}",
         band.hot_spots,
         band.branch,
         engineering(band.peak_growth_per_s, 4),
         engineering(band.peak_speed_hz, 6)
-    );
+    )?;
     if let Some(note) = &band.note {
-        println!("  {note}");
-        return;
+        return outln!("  {note}");
     }
-    println!("Effect of ±1 % of each parameter, predicted → re-solved:");
+    outln!("Effect of ±1 % of each parameter, predicted → re-solved:")?;
     let mut table =
         Table::new(&["parameter", "value", "peak growth +1 % (1/s)", "−1 %", "onset +1 % (Hz)", "−1 %"]);
     let growth = |c: &StepCheck| {
@@ -177,7 +176,7 @@ fn print_band(band: &BandAdvice) {
             onset(&e.minus_one_percent),
         ]);
     }
-    print!("{}", table.render());
+    out!("{}", table.render())?;
     for goal in
         [Some(Goal::StablePeak), band.proposals.iter().map(|p| p.goal).find(|g| *g != Goal::StablePeak)]
             .into_iter()
@@ -188,15 +187,16 @@ fn print_band(band: &BandAdvice) {
             continue;
         }
         match goal {
-            Goal::StablePeak => println!("To make the peak stable (growth < 0):"),
+            Goal::StablePeak => outln!("To make the peak stable (growth < 0):")?,
             Goal::OnsetAbove { target_hz } => {
-                println!("To move the onset above {} Hz:", engineering(target_hz, 6))
+                outln!("To move the onset above {} Hz:", engineering(target_hz, 6))?
             }
         }
         for p in proposals {
-            println!("  {}", describe(p));
+            outln!("  {}", describe(p))?;
         }
     }
+    Ok(())
 }
 
 fn with_unit(x: f64, unit: &str) -> String {

@@ -10,11 +10,12 @@ use judder_model::{Group, ParamKey};
 use judder_results::format::engineering;
 use judder_results::{
     BOUNDARY_CSV, BOUNDARY_JSON, BOUNDARY_RUN, BOUNDARY_SCHEMA_VERSION, BoundaryDoc, CriticalSpeedDoc,
-    CurveDoc, FoldDoc, RunWriter, SliceDoc,
+    CurveDoc, FoldDoc, RunWriter, SHADING_VALUES, ShadingDoc, SliceDoc,
 };
 
 use super::{ParamsArg, print_json};
 use crate::failure::{Failure, InputContext};
+use crate::output::{out, outln};
 use crate::table::Table;
 
 /// The stability boundary σ = 0 of one thermal root in the (speed, parameter) plane.
@@ -26,7 +27,10 @@ use crate::table::Table;
 /// band appears or vanishes), are followed. Each point has its unstable side: "above" (σ > 0 just
 /// above that speed: a band's onset) or "below" (its end). Prints the critical speeds at the
 /// scanned values and the folds; with --out DIR writes DIR/boundary.csv
-/// (param_value,speed_hz,branch,side,curve), DIR/boundary.json and, with --plot, the chart DIR/charts/boundary.svg.
+/// (param_value,speed_hz,branch,side,curve), DIR/boundary.json (with the
+/// unstable speeds at 121 parameter values, for the chart) and, with --plot, the chart
+/// DIR/charts/boundary.svg and .png (speed on x, the parameter on y, the unstable side shaded,
+/// folds ringed, the parameter set's value dashed; `judder plot DIR` draws it too).
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// Hot-spot number N.
@@ -121,11 +125,15 @@ pub fn run(args: &Args) -> Result<(), Failure> {
             .map_err(runtime)?;
     }
     if args.json {
-        return print_json(&doc);
+        print_json(&doc)?;
+    } else {
+        print_summary(&doc)?;
+        if let Some(dir) = &args.out {
+            outln!("wrote {} and {}", dir.join(BOUNDARY_CSV).display(), dir.join(BOUNDARY_JSON).display())?;
+        }
     }
-    print_summary(&doc);
-    if let Some(dir) = &args.out {
-        println!("wrote {} and {}", dir.join(BOUNDARY_CSV).display(), dir.join(BOUNDARY_JSON).display());
+    if let (true, Some(dir)) = (args.plot, &args.out) {
+        super::plot::after_sweep(dir, !args.json)?;
     }
     Ok(())
 }
@@ -154,6 +162,22 @@ fn document(
             })
         })
         .collect::<Result<_, Failure>>()?;
+    let (a, b) = request.range;
+    let shading = (0..SHADING_VALUES)
+        .map(|j| {
+            let value = if j + 1 == SHADING_VALUES {
+                b
+            } else {
+                a + (b - a) * j as f64 / (SHADING_VALUES - 1) as f64
+            };
+            let intervals =
+                boundary.unstable_speeds_at(request, value).map_err(|e| Failure::Runtime(e.into()))?;
+            Ok(ShadingDoc {
+                param_value: value,
+                unstable_hz: intervals.map(|v| v.into_iter().map(|(f0, f1)| [f0, f1]).collect()),
+            })
+        })
+        .collect::<Result<_, Failure>>()?;
     Ok(BoundaryDoc {
         schema_version: BOUNDARY_SCHEMA_VERSION,
         program: format!("judder {}", env!("CARGO_PKG_VERSION")),
@@ -177,13 +201,14 @@ fn document(
             .map(|f| FoldDoc { param_value: f.param_value, speed_hz: f.speed_hz })
             .collect(),
         slices,
+        shading,
         wall_time_s: started.elapsed().as_secs_f64(),
     })
 }
 
-fn print_summary(doc: &BoundaryDoc) {
+fn print_summary(doc: &BoundaryDoc) -> Result<(), Failure> {
     let unit = if doc.unit == "-" { String::new() } else { format!(" {}", doc.unit) };
-    println!(
+    outln!(
         "N = {} {}: σ = 0 over {} from {} to {}{unit}, {} to {} Hz: {} curve{}, {} fold{}",
         doc.hot_spots,
         doc.branch,
@@ -196,7 +221,7 @@ fn print_summary(doc: &BoundaryDoc) {
         if doc.curves.len() == 1 { "" } else { "s" },
         doc.folds.len(),
         if doc.folds.len() == 1 { "" } else { "s" },
-    );
+    )?;
     let mut table =
         Table::new(&[&format!("{}{unit}", doc.param), "critical speeds Hz (band begins ↑ / ends ↓)"]);
     for slice in &doc.slices {
@@ -216,13 +241,14 @@ fn print_summary(doc: &BoundaryDoc) {
             if speeds.is_empty() { "none".into() } else { speeds.join("  ") },
         ]);
     }
-    print!("{}", table.render());
+    out!("{}", table.render())?;
     for fold in &doc.folds {
-        println!(
+        outln!(
             "fold: the boundary turns back at {} = {}{unit}, {} Hz",
             doc.param,
             engineering(fold.param_value, 6),
             engineering(fold.speed_hz, 6)
-        );
+        )?;
     }
+    Ok(())
 }

@@ -3,6 +3,10 @@
 pub mod advise;
 pub mod bands;
 pub mod boundary;
+pub mod completions;
+pub mod diff;
+pub mod man;
+pub mod merge;
 pub mod modes;
 pub mod params;
 pub mod plot;
@@ -128,6 +132,61 @@ pub fn lock(dir: &std::path::Path, command: &str) -> Result<judder_io::DirLock, 
 /// Prints a serialisable value as pretty JSON on stdout.
 pub fn print_json<T: serde::Serialize>(value: &T) -> Result<(), Failure> {
     let text = serde_json::to_string_pretty(value).map_err(|e| Failure::Runtime(e.into()))?;
-    println!("{text}");
-    Ok(())
+    crate::output::outln!("{text}")
+}
+
+/// Most worker threads `--threads` accepts. The work is CPU-bound, so more
+/// threads than cores only adds switching. A fixed limit, not a multiple of
+/// this machine's cores, keeps a command line valid on every machine;
+/// 1024 covers the largest servers and costs about 1 s of start-up on two
+/// cores (each thread reserves its stack as virtual memory only), where
+/// 100 000 hung (issue 12).
+pub const MAX_THREADS: usize = 1024;
+
+/// The help of every `--threads`.
+pub const THREADS_HELP: &str =
+    "Worker threads, 1 to 1024; 0 (the default) uses one per core. Results are the same for any number";
+
+/// `--threads N`: 0 (one per core) to [`MAX_THREADS`].
+pub fn parse_threads(text: &str) -> Result<usize, String> {
+    let n: usize = text.parse().map_err(|_| format!("{text:?} is not a whole number of threads"))?;
+    if n > MAX_THREADS {
+        return Err(format!(
+            "at most {MAX_THREADS} worker threads (0 = one per core, {} here)",
+            std::thread::available_parallelism().map_or(1, |n| n.get())
+        ));
+    }
+    Ok(n)
+}
+
+/// `--units`: how speeds are shown (files stay in Hz).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum UnitsArg {
+    /// Revolutions per second (the unit of every file).
+    #[default]
+    Hz,
+    /// Revolutions per minute.
+    Rpm,
+    /// Road speed, km/h: needs the rolling radius ("vehicle":
+    /// {"rolling_radius_m": 0.31} in the sweep or parameter file).
+    Kmh,
+}
+
+impl UnitsArg {
+    /// The results crate's unit.
+    pub fn unit(self) -> judder_results::SpeedUnit {
+        match self {
+            UnitsArg::Hz => judder_results::SpeedUnit::Hz,
+            UnitsArg::Rpm => judder_results::SpeedUnit::Rpm,
+            UnitsArg::Kmh => judder_results::SpeedUnit::Kmh,
+        }
+    }
+}
+
+/// A growth threshold from the command line: a finite number ≥ 0, 1/s.
+pub fn parse_threshold(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(g) if g.is_finite() && g >= 0.0 => Ok(g),
+        _ => Err(format!("{text:?} is not a growth rate ≥ 0 (1/s)")),
+    }
 }

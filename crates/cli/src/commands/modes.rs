@@ -1,10 +1,12 @@
 //! `judder modes`: undamped natural modes (Table 3).
 
 use judder_model::natural_modes;
+use judder_results::format::engineering;
 use serde::Serialize;
 
 use super::{ParamsArg, print_json};
 use crate::failure::Failure;
+use crate::output::out;
 use crate::table::Table;
 
 /// Undamped natural modes of the caliper/disc with the thermal feedback
@@ -13,13 +15,18 @@ use crate::table::Table;
 pub struct Args {
     #[command(flatten)]
     params: ParamsArg,
-    /// Print JSON: {"modes":[{"frequency_hz":…,"shape":{"x1":…,"x2":…,"x3":…}},…]}.
+    /// Print JSON: {"schema_version": 1, "modes":[{"frequency_hz":…,"shape":{"x1":…,"x2":…,"x3":…}},…]}.
     #[arg(long)]
     json: bool,
 }
 
+/// Version of the `--json` output; raised when a field changes meaning or
+/// goes away.
+const MODES_SCHEMA_VERSION: u32 = 1;
+
 #[derive(Serialize)]
 struct ModesJson {
+    schema_version: u32,
     modes: Vec<ModeJson>,
 }
 
@@ -42,6 +49,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     let modes = natural_modes(&params.mechanical);
     if args.json {
         return print_json(&ModesJson {
+            schema_version: MODES_SCHEMA_VERSION,
             modes: modes
                 .iter()
                 .map(|m| ModeJson {
@@ -55,12 +63,12 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     for (k, m) in modes.iter().enumerate() {
         table.row(vec![
             (k + 1).to_string(),
-            format!("{:.2}", m.frequency_hz),
+            engineering(m.frequency_hz, 6),
             format!("{:.4}", m.shape[0]),
             format!("{:.4}", m.shape[1]),
             format!("{:.4}", m.shape[2]),
         ]);
     }
-    print!("Undamped natural modes (Table 3; x = inner caliper, outer caliper, disc)\n{}", table.render());
+    out!("Undamped natural modes (Table 3; x = inner caliper, outer caliper, disc)\n{}", table.render())?;
     Ok(())
 }

@@ -1,13 +1,19 @@
 //! `judder params`: the parameter set in use.
 
-use judder_io::{ParamsDocument, fmt_f64};
+use judder_io::ParamsDocument;
 use judder_model::{DIFFUSIVITY, Group, ParamKey};
+use judder_results::format::engineering;
 
 use super::{ParamsArg, print_json};
 use crate::failure::Failure;
+use crate::output::outln;
 use crate::table::Table;
 
 /// Print the parameter set (Tables 1 and 2), with units.
+///
+/// Values in engineering notation (an exponent that is a multiple of 3:
+/// 1.9e6 N/m, 934e-12 m/(N rev)) to 12 significant digits; --json gives
+/// every value exactly.
 #[derive(Debug, clap::Args)]
 pub struct Args {
     #[command(flatten)]
@@ -28,13 +34,13 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         for key in ParamKey::in_group(group) {
             let info = key.info();
             let value = key.of_params(&params).expect("a mechanical or thermal key has a value");
-            table.row(vec![info.key.into(), fmt_f64(value), info.unit.into(), info.meaning.into()]);
+            table.row(vec![info.key.into(), engineering(value, 12), info.unit.into(), info.meaning.into()]);
         }
         if group == Group::Thermal {
             let kappa = params.thermal.diffusivity();
             table.row(vec![
                 DIFFUSIVITY.key.into(),
-                fmt_f64(kappa),
+                engineering(kappa, 6),
                 DIFFUSIVITY.unit.into(),
                 DIFFUSIVITY.meaning.into(),
             ]);
@@ -43,7 +49,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
             Group::Mechanical => "Mechanical model",
             _ => "Thermal model",
         };
-        println!("{title} ({})\n{}", group.source(), table.render());
+        outln!("{title} ({})\n{}", group.source(), table.render())?;
     }
     Ok(())
 }

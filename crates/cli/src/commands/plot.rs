@@ -4,7 +4,9 @@ use std::path::{Path, PathBuf};
 
 use judder_charts::{Branches, ChartError, Format, PlotOptions, plot_directory};
 
+use super::UnitsArg;
 use crate::failure::Failure;
+use crate::output::outln;
 
 /// Draw every chart the results in a directory allow, into DIR/charts/.
 ///
@@ -32,6 +34,39 @@ pub struct Args {
     /// in-phase dashed.
     #[arg(long, value_enum, default_value_t = BranchesArg::Both)]
     branches: BranchesArg,
+    #[command(flatten)]
+    view: ViewArgs,
+}
+
+/// `--threshold`, `--units` and `--set N` of `judder plot` and `judder report`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ViewArgs {
+    /// Growth rate σω above which a band is dangerous, 1/s: the threshold
+    /// line of Fig. 6, where the red of the maps starts, the report's
+    /// "dangerous" mark. Default: the threshold the sweep was run with
+    /// (bands.json; 0 unless the sweep file gives "threshold_growth_per_s").
+    #[arg(long, value_name = "G", value_parser = super::parse_threshold, allow_negative_numbers = true)]
+    pub threshold: Option<f64>,
+    /// Unit of every speed axis, title and table (files stay in Hz); km/h
+    /// needs the results' "vehicle": {"rolling_radius_m": …}.
+    #[arg(long, value_enum, default_value_t = UnitsArg::Hz)]
+    pub units: UnitsArg,
+    /// Of a study's directory: the charts of set N (sets/NNNN/, the index
+    /// in study.csv), written into that set's directory.
+    #[arg(long = "set", value_name = "N")]
+    pub set: Option<usize>,
+}
+
+impl ViewArgs {
+    /// The plot options with these applied.
+    pub fn apply(&self, options: PlotOptions) -> PlotOptions {
+        PlotOptions {
+            threshold_growth_per_s: self.threshold,
+            speed_unit: self.units.unit(),
+            set: self.set,
+            ..options
+        }
+    }
 }
 
 /// `--format`.
@@ -73,12 +108,17 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         FormatArg::Png => vec![Format::Png],
         FormatArg::Both => vec![Format::Svg, Format::Png],
     };
-    let options = PlotOptions { branches: args.branches.branches(), formats, ..PlotOptions::default() };
+    let options = args.view.apply(PlotOptions {
+        branches: args.branches.branches(),
+        formats,
+        ..PlotOptions::default()
+    });
     draw(&args.dir, &options, true)
 }
 
 /// Draws the charts of `dir` as `judder plot` does (both formats, both
-/// branches), for `judder sweep --plot`; prints one line when `verbose`.
+/// branches), for `judder sweep --plot` and `judder boundary --plot`;
+/// prints one line when `verbose`.
 pub fn after_sweep(dir: &Path, verbose: bool) -> Result<(), Failure> {
     draw(dir, &PlotOptions::default(), verbose)
 }
@@ -89,11 +129,11 @@ fn draw(dir: &Path, options: &PlotOptions, verbose: bool) -> Result<(), Failure>
     let outcome = plot_directory(dir, options).map_err(classify)?;
     if verbose {
         let charts = outcome.written.len() / options.formats.len().max(1);
-        println!(
+        outln!(
             "wrote {charts} charts ({} files) into {}",
             outcome.written.len(),
             outcome.charts_dir.display()
-        );
+        )?;
     }
     Ok(())
 }

@@ -4,8 +4,9 @@ use std::path::PathBuf;
 
 use judder_charts::{ImageFormat, PlotOptions, ReportOptions, write_report};
 
-use super::plot::{BranchesArg, classify};
+use super::plot::{BranchesArg, ViewArgs, classify};
 use crate::failure::Failure;
+use crate::output::outln;
 
 /// Write DIR/report.html: one self-contained HTML file of a results directory.
 ///
@@ -28,6 +29,8 @@ pub struct Args {
     /// Thermal branches of the sweep charts.
     #[arg(long, value_enum, default_value_t = BranchesArg::Both)]
     branches: BranchesArg,
+    #[command(flatten)]
+    view: ViewArgs,
 }
 
 /// `--images`.
@@ -41,7 +44,7 @@ pub enum ImagesArg {
 
 pub fn run(args: &Args) -> Result<(), Failure> {
     let options = ReportOptions {
-        plot: PlotOptions { branches: args.branches.branches(), ..PlotOptions::default() },
+        plot: args.view.apply(PlotOptions { branches: args.branches.branches(), ..PlotOptions::default() }),
         images: match args.images {
             ImagesArg::Png => ImageFormat::Png,
             ImagesArg::Svg => ImageFormat::Svg,
@@ -51,6 +54,5 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     // Lock only a directory that exists; otherwise reading it reports why.
     let _lock = if args.dir.is_dir() { Some(super::lock(&args.dir, "judder report")?) } else { None };
     let path = write_report(&args.dir, &options).map_err(classify)?;
-    println!("wrote {}", path.display());
-    Ok(())
+    outln!("wrote {}", path.display())
 }

@@ -9,6 +9,7 @@ use serde::Serialize;
 
 use super::{ParamsArg, print_json};
 use crate::failure::{Failure, InputContext};
+use crate::output::{out, outln};
 use crate::table::Table;
 
 /// Every characteristic root of one hot-spot strip at one rotation speed.
@@ -251,10 +252,15 @@ pub fn run(args: &Args) -> Result<(), Failure> {
             strip.certificate.reason()
         )
     };
-    println!(
+    outln!(
         "{} Hz, N = {}: σ in [{}, {}], Im s in [{}, {}): {verdict}",
-        args.speed_hz, n, r.sigma_min, r.sigma_max, r.im_min, r.im_max,
-    );
+        args.speed_hz,
+        n,
+        r.sigma_min,
+        r.sigma_max,
+        r.im_min,
+        r.im_max,
+    )?;
     let mut roots = Table::new(&["branch", "sigma", "Im s", "growth 1/s", "frequency Hz", "stable"]);
     for root in &strip.roots {
         roots.row(vec![
@@ -266,8 +272,8 @@ pub fn run(args: &Args) -> Result<(), Failure> {
             if root.s.re < 0.0 { "yes" } else { "NO (judder)" }.into(),
         ]);
     }
-    print!("{}", roots.render());
-    println!("\nComplex modes, normalised to x1 = 1∠0° (amplitude∠phase in degrees):");
+    out!("{}", roots.render())?;
+    outln!("\nComplex modes, normalised to x1 = 1∠0° (amplitude∠phase in degrees):")?;
     let phasor = |p: Phasor| format!("{:.4}∠{:.2}°", p.amplitude, p.phase_deg);
     let mut modes = Table::new(&["branch", "x2", "x3", "u_i", "u_o"]);
     for root in &strip.roots {
@@ -279,27 +285,27 @@ pub fn run(args: &Args) -> Result<(), Failure> {
             phasor(root.mode.u_o),
         ]);
     }
-    print!("{}", modes.render());
+    out!("{}", modes.render())?;
     if let Some(sensitivity) = sensitivity {
-        print_sensitivities(&strip, &sensitivity);
+        print_sensitivities(&strip, &sensitivity)?;
     }
     Ok(())
 }
 
-fn print_sensitivities(strip: &StripSolution, sensitivity: &[RootSensitivity]) {
+fn print_sensitivities(strip: &StripSolution, sensitivity: &[RootSensitivity]) -> Result<(), Failure> {
     for (root, s) in strip.roots.iter().zip(sensitivity) {
-        println!(
+        outln!(
             "\nSensitivities of the {} root (growth {} 1/s, condition {}):",
             root.branch.name(),
             engineering(root.growth_per_s, 6),
             engineering(s.condition, 3)
-        );
+        )?;
         let Some(ranked) = &s.ranked else {
-            println!(
+            outln!(
                 "  nearly double root (condition ≥ {}): its derivatives are not defined; move the speed \
                  or the parameters slightly",
                 engineering(ILL_CONDITIONED, 1)
-            );
+            )?;
             continue;
         };
         let mut table = Table::new(&[
@@ -321,6 +327,7 @@ fn print_sensitivities(strip: &StripSolution, sensitivity: &[RootSensitivity]) {
                 engineering(p.d_frequency_hz, 4),
             ]);
         }
-        print!("{}", table.render());
+        out!("{}", table.render())?;
     }
+    Ok(())
 }

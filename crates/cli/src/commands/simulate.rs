@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use judder_model::Params;
+use judder_results::format::engineering;
 use judder_results::{
     AgreementDoc, GrowthFitDoc, HOTSPOTS_CSV, HotSpotMapDoc, HotSpotRow, LinearDoc, PROFILE_CSV, ProfileRow,
     RunWriter, SIMULATION_JSON, SIMULATION_RUN, SIMULATION_SCHEMA_VERSION, SPECTRUM_CSV, SimulationDoc,
@@ -18,6 +19,7 @@ use judder_sim::{
 
 use super::{ParamsArg, print_json};
 use crate::failure::{Failure, InputContext};
+use crate::output::{out, outln};
 use crate::table::Table;
 
 /// Integrate the delay equations in time at one speed and compare with the
@@ -125,7 +127,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     if args.json {
         return print_json(&outcome.json);
     }
-    print_summary(&outcome, args.out.as_deref());
+    print_summary(&outcome, args.out.as_deref())?;
     Ok(())
 }
 
@@ -315,22 +317,22 @@ fn write_files(dir: &Path, outcome: &Outcome) -> Result<(), Failure> {
         .map_err(runtime)
 }
 
-fn print_summary(outcome: &Outcome, out: Option<&Path>) {
+fn print_summary(outcome: &Outcome, out: Option<&Path>) -> Result<(), Failure> {
     let j = &outcome.json;
     let l = &j.linear;
-    println!(
-        "Simulation at {} Hz for {:.6} s: M = {} steps per revolution (h = {:.3e} s, {} steps, {:.1} per \
-         period of the highest mode), alpha = {}, beta = {}, x1(0) = {:e} m",
+    outln!(
+        "Simulation at {} Hz for {} s: M = {} steps per revolution (h = {} s, {} steps, {:.1} per \
+         period of the highest mode), alpha = {}, beta = {}, x1(0) = {} m",
         j.speed_hz,
-        j.duration_s,
+        engineering(j.duration_s, 6),
         j.steps_per_rev,
-        j.step_s,
+        engineering(j.step_s, 4),
         j.steps,
         j.steps_per_mode_period,
-        j.alpha,
-        j.beta,
-        j.initial_x1_m
-    );
+        engineering(j.alpha, 12),
+        engineering(j.beta, 12),
+        engineering(j.initial_x1_m, 6)
+    )?;
     let phase = |p: Option<f64>| p.map_or("n/a".into(), |p| format!("{p:.2}°"));
     let mut table = Table::new(&[
         "",
@@ -362,8 +364,8 @@ fn print_summary(outcome: &Outcome, out: Option<&Path>) {
         format!("{:.2}° ({} root)", l.u_phase_deg, l.branch),
         String::new(),
     ]);
-    print!("{}", table.render());
-    println!(
+    out!("{}", table.render())?;
+    outln!(
         "growth fit over {:.2}–{:.2} s ({} extrema); spectrum over {:.2}–{:.2} s; linear roots {}",
         j.growth_fit.start_s,
         j.growth_fit.end_s,
@@ -371,9 +373,9 @@ fn print_summary(outcome: &Outcome, out: Option<&Path>) {
         j.spectrum.start_s,
         j.spectrum.end_s,
         if l.certified { "certified" } else { "NOT all certified" }
-    );
+    )?;
     let m = &j.hot_spot_map;
-    println!(
+    outln!(
         "Hot-spot map (Fig. 10): the linear model fixes only the shape of u, not its size; scaled to a \
          thickness variation of {} µm (faces {:.1} / {:.1} µm peak-to-peak) on the Section 2 face \
          temperature at pad exit ({:.1} K / {:.1} K at {:.3} s): max {:.1} K inner, {:.1} K outer",
@@ -385,11 +387,12 @@ fn print_summary(outcome: &Outcome, out: Option<&Path>) {
         m.pad_exit_s,
         m.max_inner_k,
         m.max_outer_k
-    );
+    )?;
     if let Some(dir) = out {
-        println!(
+        outln!(
             "wrote {}/{{waveform.csv,spectrum.csv,profile.csv,hotspots.csv,simulation.json}}",
             dir.display()
-        );
+        )?;
     }
+    Ok(())
 }

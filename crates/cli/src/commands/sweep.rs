@@ -5,13 +5,17 @@ use std::path::{Path, PathBuf};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use judder_sweep::{
-    DEFAULT_MAX_CELLS, Overrides, PAPER_SWEEP, Run, RunOptions, Study, SweepDefinition, SweepError, load_run,
-    parse_run, run_study, run_sweep,
+    DEFAULT_MAX_CELLS, Overrides, PAPER_SWEEP, Run, RunOptions, RunReport, RunSource, Shard, Study,
+    StudyReport, SweepDefinition, SweepError, run_shard, run_study, run_sweep,
 };
 
 use super::ParamsArg;
-use super::bands::print_bands;
-use crate::failure::Failure;
+use judder_results::format::engineering;
+
+use super::UnitsArg;
+use super::bands::{View, print_bands};
+use crate::failure::{Failure, InputContext};
+use crate::output::outln;
 
 /// Stability map over rotation speed × hot-spot number (the paper's Fig. 6),
 /// or a parameter study of many.
@@ -39,6 +43,12 @@ use crate::failure::Failure;
 /// Every file is written atomically; an interrupted run continues with
 /// --resume. The files are byte-identical for any --threads (summary.json
 /// differs only in its "run" object: wall time, threads, resumed units).
+///
+/// With --shard I/N (or inside a Slurm job-array task) only shard I of N is
+/// computed, into DIR/shards/I/ (its checkpoints and shard.json, nothing
+/// else); `judder merge DIR` then writes the files above from all N shards,
+/// byte for byte those of an unsharded run. scripts/slurm/submit.sh runs
+/// both on a Slurm cluster.
 #[derive(Debug, clap::Args)]
 #[command(verbatim_doc_comment)]
 pub struct Args {
@@ -52,9 +62,15 @@ pub struct Args {
     out: Option<PathBuf>,
     #[command(flatten)]
     params: ParamsArg,
-    /// Worker threads. Default: one per core.
-    #[arg(long, value_name = "N", default_value_t = 0, hide_default_value = true)]
-    threads: usize,
+    #[arg(long, value_name = "N", value_parser = super::parse_threads, help = THREADS_HELP)]
+    threads: Option<usize>,
+    /// Compute only shard I of N (0 ≤ I < N): the units I, I+N, I+2N, … of
+    /// the grid (of every set of a study), into DIR/shards/I/; merge the N
+    /// shards with `judder merge DIR`. Default inside a Slurm job array:
+    /// I = (SLURM_ARRAY_TASK_ID − SLURM_ARRAY_TASK_MIN) / SLURM_ARRAY_TASK_STEP,
+    /// N = SLURM_ARRAY_TASK_COUNT. --resume and --restart act on the shard.
+    #[arg(long, value_name = "I/N", value_parser = Shard::parse)]
+    shard: Option<Shard>,
     /// Continue an interrupted sweep from its checkpoints in DIR/.partial.
     #[arg(long, conflicts_with = "restart")]
     resume: bool,
@@ -90,11 +106,37 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         settings: args.params.set.clone(),
         sensitivity: args.sensitivity,
     };
-    let run = match &args.file {
-        Some(path) => load_run(path, &overrides),
-        None => parse_run(PAPER_SWEEP, "built-in paper-fig6.json", Path::new("."), &overrides),
+    let source = match &args.file {
+        Some(path) => RunSource::load(path, &overrides),
+        None => RunSource::parse(PAPER_SWEEP, "built-in paper-fig6.json", Path::new("."), &overrides),
     }
     .map_err(sweep_failure)?;
+    let shard = match args.shard {
+        Some(shard) => Some(shard),
+        None => Shard::from_slurm(|name| std::env::var(name).ok())
+            .map_err(|e| anyhow::anyhow!("--shard from the Slurm job array: {e}"))
+            .input()?,
+    };
+    let threads = threads_or_slurm(args.threads)?;
+    if let Some(shard) = shard {
+        if args.plot {
+            return Err(anyhow::anyhow!(
+                "--plot needs the merged results: run `judder plot DIR` after `judder merge DIR`"
+            ))
+            .input();
+        }
+        let out_dir = args.out.clone().unwrap_or_else(|| PathBuf::from("results").join(&source.file().name));
+        let options = RunOptions {
+            out_dir,
+            resume: args.resume,
+            restart: args.restart,
+            threads,
+            max_cells: args.max_cells,
+            force: args.force,
+        };
+        return shard_run(args, &source, shard, &options);
+    }
+    let run = source.resolve().map_err(sweep_failure)?;
     let name = match &run {
         Run::Sweep(def) => def.name().to_owned(),
         Run::Study(study) => study.name().to_owned(),
@@ -104,7 +146,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         out_dir: out_dir.clone(),
         resume: args.resume,
         restart: args.restart,
-        threads: args.threads,
+        threads,
         max_cells: args.max_cells,
         force: args.force,
     };
@@ -123,9 +165,13 @@ fn progress_bar(cells: u64, name: &str, quiet: bool) -> ProgressBar {
     } else {
         bar.set_style(
             ProgressStyle::with_template(
-                "{spinner} {msg} [{bar:40}] {human_pos}/{human_len} cells  {per_sec}  ETA {eta}",
+                "{spinner} {msg} [{bar:40}] {human_pos}/{human_len} cells  {cells_per_s}  ETA {eta}",
             )
             .expect("valid template")
+            // indicatif's {per_sec} prints "32,695.3809/s".
+            .with_key("cells_per_s", |state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                let _ = write!(w, "{} cells/s", engineering(state.per_sec(), 3));
+            })
             .progress_chars("=> "),
         );
         bar.set_message(name.to_owned());
@@ -151,7 +197,7 @@ fn sweep(args: &Args, def: &SweepDefinition, options: &RunOptions) -> Result<(),
     }
     let s = &report.summary;
     let c = &s.counts;
-    println!(
+    outln!(
         "{}: {} speeds × {} hot-spot numbers = {} cells in {:.2} s on {} thread{} ({:.1} µs per cell)",
         def.name(),
         s.sweep.speeds,
@@ -161,45 +207,102 @@ fn sweep(args: &Args, def: &SweepDefinition, options: &RunOptions) -> Result<(),
         s.run.threads,
         if s.run.threads == 1 { "" } else { "s" },
         1e6 * s.run.wall_time_s * s.run.threads as f64 / c.work.cells.max(1) as f64,
-    );
-    print_counts(c);
-    println!("wrote {}/{{roots.csv,bands.json,summary.json}}\n", out_dir.display());
-    print_bands(&report.bands, Some(10));
-    Ok(())
+    )?;
+    print_sweep_files(out_dir, &report)
+}
+
+/// The counts, the files written and the bands table of a finished sweep.
+pub fn print_sweep_files(out_dir: &Path, report: &RunReport) -> Result<(), Failure> {
+    print_counts(&report.summary.counts)?;
+    outln!("wrote {}/{{roots.csv,bands.json,summary.json}}\n", out_dir.display())?;
+    let view = View::of(out_dir, &report.summary, &report.bands, Some(10), UnitsArg::Hz, None)?;
+    print_bands(&report.bands, &view)
+}
+
+/// `--threads` help, with the Slurm default.
+const THREADS_HELP: &str = "Worker threads, 1 to 1024; 0 (the default) uses one per core. Inside a Slurm job \
+     the default is SLURM_CPUS_PER_TASK. Results are the same for any number";
+
+/// The worker threads: `--threads` when given, else SLURM_CPUS_PER_TASK when
+/// set (a Slurm job's CPUs), else 0 (one per core).
+pub fn threads_or_slurm(threads: Option<usize>) -> Result<usize, Failure> {
+    if let Some(threads) = threads {
+        return Ok(threads);
+    }
+    match std::env::var("SLURM_CPUS_PER_TASK") {
+        Ok(text) => super::parse_threads(text.trim())
+            .map_err(|e| anyhow::anyhow!("SLURM_CPUS_PER_TASK={text:?} (the default of --threads): {e}"))
+            .input(),
+        Err(_) => Ok(0),
+    }
+}
+
+/// One shard of a sweep or study (`--shard`): its checkpoints and record.
+fn shard_run(args: &Args, source: &RunSource, shard: Shard, options: &RunOptions) -> Result<(), Failure> {
+    let plan = source.resolve().map_err(sweep_failure)?.plan();
+    let cells = plan.shard_units(shard).map(|unit| plan.unit_cells(unit)).sum();
+    let bar = progress_bar(cells, &format!("{} shard {shard}", source.file().name), args.quiet);
+    let doc = run_shard(source, shard, options, &|cells| bar.set_position(cells)).map_err(sweep_failure)?;
+    bar.finish_and_clear();
+    if args.json {
+        return super::print_json(&doc);
+    }
+    if args.quiet {
+        return Ok(());
+    }
+    let run = doc.run.as_ref().expect("a finished shard records its run");
+    outln!(
+        "{}: shard {shard}: {} of {} units ({} cells, {} from checkpoints) in {:.2} s on {} thread{}",
+        doc.sweep.name,
+        doc.units,
+        doc.plan_units,
+        doc.cells,
+        run.resumed_units,
+        run.grid_s,
+        run.threads,
+        if run.threads == 1 { "" } else { "s" },
+    )?;
+    outln!(
+        "wrote {}; once all {} shards are done: judder merge {}",
+        judder_sweep::store::Store::shard_dir(&options.out_dir, shard.index()).display(),
+        shard.count(),
+        options.out_dir.display()
+    )
 }
 
 /// The certification and label counts of a run, and warnings.
-fn print_counts(c: &judder_results::Counts) {
-    println!(
+fn print_counts(c: &judder_results::Counts) -> Result<(), Failure> {
+    outln!(
         "certified: {} of {} cells; {} roots written; {} thermal roots missing from the σ region; {} branch discontinuities",
         c.work.cells - c.work.uncertified_cells,
         c.work.cells,
         c.roots,
         c.work.missing_thermal_roots,
         c.bands.branch_discontinuities
-    );
+    )?;
     if c.work.uncertified_cells > 0 {
-        println!(
+        outln!(
             "warning: {} cells not certified ({} contour refused, {} count mismatch, {} depth exceeded): \
              their rows say certified=false",
             c.work.uncertified_cells,
             c.work.contour_refused_cells,
             c.work.count_mismatch_cells,
             c.work.depth_exceeded_cells
-        );
+        )?;
     }
     if c.work.unstable_mechanical_cells > 0 {
-        println!(
+        outln!(
             "note: {} cells have an unstable mechanical root (strong coupling); the rightmost bands include them",
             c.work.unstable_mechanical_cells
-        );
+        )?;
     }
     if c.work.unlabelled_roots > 0 {
-        println!(
+        outln!(
             "note: {} roots could not be labelled (branch unlabelled in roots.csv)",
             c.work.unlabelled_roots
-        );
+        )?;
     }
+    Ok(())
 }
 
 fn study_run(args: &Args, study: &Study, options: &RunOptions) -> Result<(), Failure> {
@@ -208,6 +311,9 @@ fn study_run(args: &Args, study: &Study, options: &RunOptions) -> Result<(), Fai
     let started = std::time::Instant::now();
     let report = run_study(study, options, &|cells| bar.set_position(cells)).map_err(sweep_failure)?;
     bar.finish_and_clear();
+    if args.plot {
+        super::plot::after_sweep(&options.out_dir, !args.quiet && !args.json)?;
+    }
     if args.json {
         return super::print_json(&report.study);
     }
@@ -215,7 +321,7 @@ fn study_run(args: &Args, study: &Study, options: &RunOptions) -> Result<(), Fai
         return Ok(());
     }
     let first = &study.sets()[0].def;
-    println!(
+    outln!(
         "{}: {} parameter sets × {} speeds × {} hot-spot numbers = {} cells in {:.2} s",
         study.name(),
         study.sets().len(),
@@ -223,7 +329,12 @@ fn study_run(args: &Args, study: &Study, options: &RunOptions) -> Result<(), Fai
         first.hot_spots().len(),
         study.cells(),
         started.elapsed().as_secs_f64()
-    );
+    )?;
+    print_study_files(&options.out_dir, &report)
+}
+
+/// The counts, the files written and the worst bands of a finished study.
+pub fn print_study_files(out_dir: &Path, report: &StudyReport) -> Result<(), Failure> {
     let mut counts = judder_results::Counts::default();
     for set in &report.sets {
         let c = &set.summary.counts;
@@ -231,13 +342,12 @@ fn study_run(args: &Args, study: &Study, options: &RunOptions) -> Result<(), Fai
         counts.work.add(&c.work);
         counts.bands.add(&c.bands);
     }
-    print_counts(&counts);
-    println!(
-        "wrote {dir}/{{study.json,study.csv,worst.csv}} and {dir}/sets/NNNN/\n",
-        dir = options.out_dir.display()
-    );
-    super::bands::print_study_worst(&options.out_dir).map_err(Failure::Runtime)?;
-    Ok(())
+    print_counts(&counts)?;
+    outln!("wrote {dir}/{{study.json,study.csv,worst.csv}} and {dir}/sets/NNNN/\n", dir = out_dir.display())?;
+    super::bands::print_study_worst(out_dir).map_err(|f| match f {
+        Failure::Input(e) => Failure::Runtime(e),
+        other => other,
+    })
 }
 
 /// A sweep error as the CLI reports it: bad input (exit 2) with the flag

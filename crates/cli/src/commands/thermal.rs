@@ -10,8 +10,11 @@ use judder_results::{
 };
 use judder_thermal::{ThermalHistory, ThermalRun, simulate};
 
+use judder_results::format::engineering;
+
 use super::{ParamsArg, print_json};
 use crate::failure::{Failure, InputContext};
+use crate::output::outln;
 
 /// Disc temperature, thickness and the thermal rates α, β at one speed
 /// (Section 2: Eqs. 5–9, Figs. 2–4).
@@ -100,38 +103,43 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     if args.json {
         return print_json(&doc);
     }
-    println!(
-        "Disc temperature at ω = {} rad/s (f = {:.4} Hz), {} steps to t = {:.6} s (Section 2, Eqs. 5–9)",
-        history.omega_rad_s, speed_hz, history.total_steps, last.t_s
-    );
-    let line = |label: &str, text: String| println!("  {label:<26}{text}");
-    line("pad heat flux q_in", format!("{:.5e} W/m² (Eq. 2)", history.q_in_w_m2));
-    line("convection h", format!("{:.3} W/(m² K)", history.h_w_m2k));
-    line("cooling loss at T_w", format!("{:.4} % of q_in", 100.0 * history.loss_ratio));
+    outln!(
+        "Disc temperature at ω = {} rad/s (f = {} Hz), {} steps to t = {} s (Section 2, Eqs. 5–9)",
+        engineering(history.omega_rad_s, 6),
+        engineering(speed_hz, 6),
+        history.total_steps,
+        engineering(last.t_s, 7)
+    )?;
+    let line = |label: &str, text: String| outln!("  {label:<26}{text}");
+    line("pad heat flux q_in", format!("{} W/m² (Eq. 2)", engineering(history.q_in_w_m2, 6)))?;
+    line("convection h", format!("{} W/(m² K)", engineering(history.h_w_m2k, 5)))?;
+    line("cooling loss at T_w", format!("{} % of q_in", engineering(100.0 * history.loss_ratio, 4)))?;
     line(
         "time step",
         format!(
-            "dt = {:.5e} s, M = {} per revolution (Eq. 6: dt ≤ {:.5e} s, M ≥ {})",
-            history.dt_s, history.steps_per_rev, history.dt_max_s, history.min_steps_per_rev
+            "dt = {} s, M = {} per revolution (Eq. 6: dt ≤ {} s, M ≥ {})",
+            engineering(history.dt_s, 6),
+            history.steps_per_rev,
+            engineering(history.dt_max_s, 6),
+            history.min_steps_per_rev
         ),
-    );
+    )?;
     line(
         "at the end",
         format!(
             "inner face {:.2} K, outer face {:.2} K, mean {:.2} K (Eq. 7)",
             last.surface_inner_k, last.surface_outer_k, last.mean_k
         ),
-    );
-    line("thickness", format!("{:.9} m (Eq. 8)", last.thickness_m));
+    )?;
+    line("thickness", format!("{:.9} m (Eq. 8)", last.thickness_m))?;
     match (history.last_revolution(), rates) {
         (Some(revolution), Ok(rates)) => line(
             &format!("last revolution (#{})", revolution.index),
             format!("alpha = {:.12}, beta = {:.12} (Eq. 9)", rates.alpha, rates.beta),
-        ),
-        _ => line("alpha, beta", "n/a: no complete revolution".into()),
+        )?,
+        _ => line("alpha, beta", "n/a: no complete revolution".into())?,
     }
-    line("energy balance", format!("relative error {:.1e}", history.energy_error));
-    Ok(())
+    line("energy balance", format!("relative error {:.1e}", history.energy_error))
 }
 
 fn write_files(dir: &Path, history: &ThermalHistory, doc: &ThermalDoc) -> Result<(), Failure> {
