@@ -28,14 +28,7 @@ fn definition(settings: &[String]) -> SweepDefinition {
 
 fn sweep(def: &SweepDefinition) -> BandsFile {
     let dir = tempfile::tempdir().unwrap();
-    let options = RunOptions {
-        out_dir: dir.path().to_owned(),
-        resume: false,
-        restart: false,
-        threads: 2,
-        max_cells: 1_000_000,
-        force: false,
-    };
+    let options = RunOptions { threads: 2, max_cells: 1_000_000, ..RunOptions::in_dir(dir.path()) };
     run_sweep(def, &options, &|_| {}).unwrap().bands
 }
 

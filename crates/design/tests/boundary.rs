@@ -36,14 +36,7 @@ fn sweep_edges(setting: &str, step: f64) -> Vec<f64> {
         panic!("a sweep")
     };
     let dir = tempfile::tempdir().unwrap();
-    let options = RunOptions {
-        out_dir: dir.path().to_owned(),
-        resume: false,
-        restart: false,
-        threads: 2,
-        max_cells: 1_000_000,
-        force: false,
-    };
+    let options = RunOptions { threads: 2, max_cells: 1_000_000, ..RunOptions::in_dir(dir.path()) };
     run_sweep(&def, &options, &|_| {}).unwrap();
     let bands = BandsFile::read(dir.path()).unwrap();
     let band = bands.bands.iter().find(|b| b.hot_spots == 10 && b.branch == "anti-phase").unwrap();

@@ -73,6 +73,21 @@ pub struct RunOptions {
     pub force: bool,
 }
 
+impl RunOptions {
+    /// A fresh run into `out_dir`: no resume or restart, one thread per
+    /// core, the default cell limit.
+    pub fn in_dir(out_dir: impl Into<PathBuf>) -> Self {
+        Self {
+            out_dir: out_dir.into(),
+            resume: false,
+            restart: false,
+            threads: 0,
+            max_cells: DEFAULT_MAX_CELLS,
+            force: false,
+        }
+    }
+}
+
 /// What a finished sweep wrote.
 pub type RunReport = MapReport;
 

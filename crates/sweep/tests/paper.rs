@@ -12,14 +12,7 @@ use judder_sweep::{RunOptions, paper_sweep, run_sweep};
 fn fig_6_peaks() {
     let def = paper_sweep();
     let dir = tempfile::tempdir().unwrap();
-    let options = RunOptions {
-        out_dir: dir.path().to_owned(),
-        resume: false,
-        restart: false,
-        threads: 0,
-        max_cells: 1_000_000,
-        force: false,
-    };
+    let options = RunOptions { max_cells: 1_000_000, ..RunOptions::in_dir(dir.path()) };
     let report = run_sweep(&def, &options, &|_| {}).unwrap();
     let c = report.summary.counts;
     assert_eq!(c.work.cells, 270_030);

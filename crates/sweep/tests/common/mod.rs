@@ -15,14 +15,7 @@ pub fn sweep(text: &str) -> SweepDefinition {
 
 /// Run options into `dir` with `threads` workers.
 pub fn options(dir: &Path, threads: usize) -> RunOptions {
-    RunOptions {
-        out_dir: dir.to_owned(),
-        resume: false,
-        restart: false,
-        threads,
-        max_cells: 1_000_000,
-        force: false,
-    }
+    RunOptions { threads, max_cells: 1_000_000, ..RunOptions::in_dir(dir) }
 }
 
 /// Runs `def` into `dir`, checks its verdicts ([`assert_verdicts_consistent`])
