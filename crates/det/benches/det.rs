@@ -2,7 +2,9 @@
 //! one evaluation of ln det A with its logarithmic derivative (≤ 150 ns) and
 //! one certified all-roots strip (≤ 50 µs), on the paper's operating point
 //! 41.39 Hz, N = 10 (Fig. 6 / Table 4); and the sensitivities of one root
-//! to every parameter (issue 13: ≤ 2 µs).
+//! to every parameter (issue 13: ≤ 2 µs). Issue 15: the logarithmic
+//! derivative ≤ 40 ns per point, ≤ 20 ns per point for a segment's nodes
+//! together, side by side with the adjugate form it replaced.
 
 use std::hint::black_box;
 
@@ -23,6 +25,16 @@ fn evaluation(c: &mut Criterion) {
     let s = Complex64::new(0.0065, 10.0058);
     c.bench_function("evaluate (closed form, with ln det)", |b| b.iter(|| matrix.evaluate(black_box(s))));
     c.bench_function("log_derivative (closed form)", |b| b.iter(|| matrix.log_derivative(black_box(s))));
+    c.bench_function("log_derivative (adjugate form, before issue 15)", |b| {
+        b.iter(|| matrix.log_derivative_adjugate(black_box(s)))
+    });
+    // The 21 nodes of one quadrature segment on the right edge of strip
+    // N = 10 (σ = 0.5), together: the time divided by 21 is per point.
+    let segment: Vec<Complex64> = (0..21).map(|k| Complex64::new(0.5, 9.5 + f64::from(k) / 20.0)).collect();
+    let mut values = vec![Complex64::default(); segment.len()];
+    c.bench_function("log_derivatives, one 21-node segment (closed form)", |b| {
+        b.iter(|| matrix.log_derivatives(black_box(&segment), &mut values))
+    });
     c.bench_function("log_derivative (faer LU)", |b| b.iter(|| matrix.log_derivative_faer(black_box(s))));
     c.bench_function("null_vector", |b| b.iter(|| matrix.null_vector(black_box(s))));
 }

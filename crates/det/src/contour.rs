@@ -251,6 +251,18 @@ const RULE: KronrodRule = QK21;
 /// Nodes of [`RULE`] per segment.
 const NODES: usize = 21;
 
+/// Kronrod and Gauss weights of the nodes of a segment, in the order of
+/// [`SegmentSamples::values`].
+const NODE_WEIGHTS: [(f64, f64); NODES] = {
+    let mut weights = [(0.0, 0.0); NODES];
+    let mut i = 0;
+    while i < NODES {
+        weights[i] = SegmentSamples::weights(i);
+        i += 1;
+    }
+    weights
+};
+
 /// One accepted segment of an edge: its end points and f'/f(z)·(b − a)/(4πi)
 /// at the rule's nodes, in the order centre, then (mid − h·x_j, mid + h·x_j)
 /// for each Kronrod abscissa x_j.
@@ -286,7 +298,7 @@ impl SegmentSamples {
     }
 
     /// Kronrod and Gauss weights of node `i`.
-    fn weights(i: usize) -> (f64, f64) {
+    const fn weights(i: usize) -> (f64, f64) {
         let centre = RULE.xgk.len() - 1;
         let j = if i == 0 { centre } else { (i - 1) / 2 };
         let gauss = if j % 2 == 1 { RULE.wg[j / 2] } else { 0.0 };
@@ -298,9 +310,10 @@ impl SegmentSamples {
     fn leading_moments(&self, center: Complex64, scale: f64) -> ([Complex64; ERROR_MOMENTS], f64) {
         let mut kronrod = [Complex64::default(); ERROR_MOMENTS];
         let mut gauss = [Complex64::default(); ERROR_MOMENTS];
+        let inv_scale = 1.0 / scale;
         for (i, (&z, &value)) in self.nodes().iter().zip(&self.values).enumerate() {
-            let (wk, wg) = Self::weights(i);
-            let zeta = (z - center) / scale;
+            let (wk, wg) = NODE_WEIGHTS[i];
+            let zeta = (z - center) * inv_scale;
             let mut term = value;
             for k in 0..ERROR_MOMENTS {
                 kronrod[k] += term * wk;
@@ -323,14 +336,16 @@ impl SegmentSamples {
             size *= r;
         }
         let difference = difference_squared.sqrt();
-        (kronrod, difference.min((200.0 * difference).powf(1.5)))
+        let scaled = 200.0 * difference;
+        (kronrod, difference.min(scaled * scaled.sqrt()))
     }
 
     /// Kronrod moments k = 0..=order.
     fn add_moments(&self, center: Complex64, scale: f64, order: usize, total: &mut Moments) {
+        let inv_scale = 1.0 / scale;
         for (i, (&z, &value)) in self.nodes().iter().zip(&self.values).enumerate() {
-            let (wk, _) = Self::weights(i);
-            let zeta = (z - center) / scale;
+            let (wk, _) = NODE_WEIGHTS[i];
+            let zeta = (z - center) * inv_scale;
             let mut term = value * wk;
             for moment in total.iter_mut().take(order + 1) {
                 *moment += term;
@@ -495,9 +510,10 @@ fn sample_segment<F: LogDerivative + ?Sized>(
     let bound_squared = bound * bound;
     let mut seg = SegmentSamples { a, b, values: [Complex64::default(); NODES] };
     let nodes = seg.nodes();
+    f.log_derivatives(&nodes, &mut seg.values);
+    *evaluations += NODES;
     for (value, z) in seg.values.iter_mut().zip(nodes) {
-        let l = f.log_derivative(z);
-        *evaluations += 1;
+        let l = *value;
         if !(l.re.is_finite() && l.im.is_finite()) {
             return Err((z, l.re.is_infinite() || l.im.is_infinite()));
         }

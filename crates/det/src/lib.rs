@@ -13,6 +13,7 @@
 //! This crate does no I/O.
 
 mod branch;
+mod closed_form;
 pub mod contour;
 mod error;
 mod labels;

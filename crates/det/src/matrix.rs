@@ -6,6 +6,7 @@ use judder_model::{MechanicalParams, ThermalRates};
 use num_complex::Complex64;
 
 use crate::DetError;
+use crate::closed_form::DetPolynomials;
 use crate::lu::{self, Dense};
 
 /// f'/f, infinite (not NaN) at an exact zero of f.
@@ -51,6 +52,8 @@ pub struct CharacteristicMatrix {
     speed_hz: f64,
     /// Angular speed ω = 2πf, rad/s.
     omega: f64,
+    /// det A expanded for this operating point.
+    polynomials: DetPolynomials,
 }
 
 /// The dynamic stiffnesses of one evaluation point, N/m.
@@ -70,7 +73,14 @@ impl CharacteristicMatrix {
         if !(speed_hz.is_finite() && speed_hz > 0.0) {
             return Err(DetError::Speed(speed_hz));
         }
-        Ok(Self { params: *params, rates, speed_hz, omega: TAU * speed_hz })
+        let omega = TAU * speed_hz;
+        Ok(Self {
+            params: *params,
+            rates,
+            speed_hz,
+            omega,
+            polynomials: DetPolynomials::new(params, rates, omega),
+        })
     }
 
     /// Rotation frequency f, Hz.
@@ -215,8 +225,63 @@ impl CharacteristicMatrix {
         log_ratio(df, f)
     }
 
+    /// [`Self::log_derivative`] at every point of `points`, into `out` (of
+    /// the same length; the shorter of the two is used). Points on one line
+    /// of constant σ (an edge of a strip's contour) share the magnitude of
+    /// the delay factor, points on one line of constant Im s its phase, so
+    /// a segment of quadrature nodes costs one transcendental per node
+    /// instead of three. Equal to the one-by-one values to round-off.
+    pub fn log_derivatives(&self, points: &[Complex64], out: &mut [Complex64]) {
+        let Some(first) = points.first() else { return };
+        if points.iter().all(|z| z.re == first.re) {
+            let (magnitude, inv_scale) = self.delay_magnitude(first.re);
+            for (value, &s) in out.iter_mut().zip(points) {
+                let e = Complex64::from_polar(magnitude, -TAU * s.im);
+                let (f, df) = self.polynomials.at(s, e, inv_scale);
+                *value = log_ratio(df, f);
+            }
+        } else if points.iter().all(|z| z.im == first.im) {
+            let (sin, cos) = (-TAU * first.im).sin_cos();
+            for (value, &s) in out.iter_mut().zip(points) {
+                let (magnitude, inv_scale) = self.delay_magnitude(s.re);
+                let e = Complex64::new(magnitude * cos, magnitude * sin);
+                let (f, df) = self.polynomials.at(s, e, inv_scale);
+                *value = log_ratio(df, f);
+            }
+        } else {
+            for (value, &s) in out.iter_mut().zip(points) {
+                *value = self.log_derivative(s);
+            }
+        }
+    }
+
+    /// |βe^{−2πs}|/c and 1/c for Re s = `sigma`, with c = max(1, β|e^{−2πs}|),
+    /// from one exponential.
+    fn delay_magnitude(&self, sigma: f64) -> (f64, f64) {
+        let ln_magnitude = self.rates.beta.ln() - TAU * sigma;
+        if ln_magnitude > 0.0 { (1.0, (-ln_magnitude).exp()) } else { (ln_magnitude.exp(), 1.0) }
+    }
+
     /// det A(s)/c² and its derivative d/ds (det A)/c², with c = max(1, β|e^{−2πs}|)
-    /// held constant, and ln c.
+    /// held constant, and ln c: the polynomials of [`crate::closed_form`]
+    /// at s. No division, so no singularity where A₁₁ or a thermal factor
+    /// vanishes; the tests check it against faer's LU of the full 5×5
+    /// matrix and against the adjugate form it was expanded from.
+    fn scaled_det(&self, s: Complex64) -> (Complex64, Complex64, f64) {
+        let (magnitude, inv_scale) = self.delay_magnitude(s.re);
+        let e = Complex64::from_polar(magnitude, -TAU * s.im);
+        let (f, df) = self.polynomials.at(s, e, inv_scale);
+        (f, df, self.delay_ln_scale(s.re))
+    }
+
+    /// ln c for Re s = `sigma`, c = max(1, β|e^{−2πs}|).
+    fn delay_ln_scale(&self, sigma: f64) -> f64 {
+        (self.rates.beta.ln() - TAU * sigma).max(0.0)
+    }
+
+    /// [`Self::scaled_det`] from the entries of A₁₁ and its adjugate, as
+    /// first written (the reference the expanded polynomials are tested
+    /// against).
     ///
     /// Eliminating the two thermal unknowns (Schur complement on the 3×3
     /// mechanical block A₁₁ of rows/columns 10–12) and applying Jacobi's
@@ -230,7 +295,7 @@ impl CharacteristicMatrix {
     /// singularity where A₁₁ or t vanish; the tests check it against faer's
     /// LU of the full 5×5 matrix. About 4× cheaper than a 5×5 LU with the
     /// trace tr(A⁻¹ dA/ds) (benches/det.rs).
-    fn scaled_det(&self, s: Complex64) -> (Complex64, Complex64, f64) {
+    fn scaled_det_adjugate(&self, s: Complex64) -> (Complex64, Complex64, f64) {
         let m = &self.params;
         let w = self.omega;
         let p = s * w;
@@ -308,6 +373,14 @@ impl CharacteristicMatrix {
             + (dg_i * g_o + g_i * dg_o) * r
             + gg * dr;
         (f, df, ln_scale)
+    }
+
+    /// The same logarithmic derivative from the entries of A₁₁ and its
+    /// adjugate (the closed form before it was expanded into polynomials in
+    /// s): the reference the expanded form is tested and benchmarked against.
+    pub fn log_derivative_adjugate(&self, s: Complex64) -> Complex64 {
+        let (f, df, _) = self.scaled_det_adjugate(s);
+        log_ratio(df, f)
     }
 
     /// The same logarithmic derivative through faer's dense partial-pivoting
@@ -413,6 +486,74 @@ mod tests {
                 assert!((ln.re - det.norm().ln()).abs() < 1e-9, "{s}");
                 let dphase = (ln.im - det.arg()).rem_euclid(TAU);
                 assert!(dphase.min(TAU - dphase) < 1e-9, "{s}");
+            }
+        }
+    }
+
+    /// The expanded polynomials agree with the adjugate form they come from,
+    /// to round-off relative to the size of the terms, over the strips of
+    /// the paper's grid, far left and right, and for other parameter sets.
+    #[test]
+    fn expanded_polynomials_match_the_adjugate_form() {
+        let mut stiff = MechanicalParams::paper();
+        stiff.ki = 6.62e8;
+        stiff.ko = 3.1e7;
+        stiff.ci = 5.0;
+        let sets = [
+            (MechanicalParams::paper(), ThermalRates::UNIT),
+            (stiff, ThermalRates { alpha: 1.3, beta: 0.9 }),
+            (MechanicalParams::paper(), ThermalRates { alpha: 100.0, beta: 1.0 }),
+        ];
+        let mut worst: f64 = 0.0;
+        for (params, rates) in sets {
+            for speed in [3.0, 10.0, 41.39, 100.0, 420.0] {
+                let m = CharacteristicMatrix::new(&params, speed, rates).unwrap();
+                for n in [0.0, 1.0, 2.7, 10.0, 23.5, 30.0, 300.0] {
+                    for sigma in [-20.0, -0.5, -0.013, 0.0, 0.0065, 0.5, 3.0] {
+                        let s = Complex64::new(sigma, n);
+                        let (f, df, ln) = m.scaled_det(s);
+                        let (g, dg, ln_ref) = m.scaled_det_adjugate(s);
+                        assert_eq!(ln, ln_ref);
+                        let size = g.norm().max(f.norm());
+                        worst = worst.max((f - g).norm() / size);
+                        let dsize = dg.norm().max(df.norm());
+                        worst = worst.max((df - dg).norm() / dsize);
+                        let l = m.log_derivative(s);
+                        let l_ref = m.log_derivative_adjugate(s);
+                        assert!(
+                            (l - l_ref).norm() <= 1e-9 * l_ref.norm().max(1.0),
+                            "{speed} Hz, {s}: {l} vs {l_ref}"
+                        );
+                    }
+                }
+            }
+        }
+        assert!(worst < 1e-11, "relative difference {worst:e}");
+    }
+
+    /// The nodes of a segment evaluated together give the values one by one,
+    /// to the bit, on lines of constant σ and constant Im s on both sides of
+    /// |βe^{−2πs}| = 1, and on a slanted line.
+    #[test]
+    fn batched_values_equal_single_values() {
+        let m = CharacteristicMatrix::new(
+            &MechanicalParams::paper(),
+            41.39,
+            ThermalRates { alpha: 1.0, beta: 0.97 },
+        )
+        .unwrap();
+        let t = [-1.0, -0.7, -0.1, 0.0, 0.3, 0.95];
+        let lines: [Vec<Complex64>; 4] = [
+            t.map(|x| Complex64::new(-0.5, 10.0 + 0.5 * x)).to_vec(),
+            t.map(|x| Complex64::new(0.5, 3.0 + 0.5 * x)).to_vec(),
+            t.map(|x| Complex64::new(0.1 * x, 9.5)).to_vec(),
+            t.map(|x| Complex64::new(0.3 * x, 9.5 + x)).to_vec(),
+        ];
+        for points in lines {
+            let mut batch = vec![Complex64::default(); points.len()];
+            m.log_derivatives(&points, &mut batch);
+            for (s, value) in points.iter().zip(&batch) {
+                assert_eq!(*value, m.log_derivative(*s), "{s}");
             }
         }
     }

@@ -14,6 +14,15 @@ pub trait LogDerivative {
     fn log_derivative(&self, s: Complex64) -> Complex64 {
         self.evaluate(s).log_derivative
     }
+
+    /// f'/f at every point of `points`, into `out` (of the same length):
+    /// the nodes of one quadrature segment. Override when points on a line
+    /// are cheaper together than one by one.
+    fn log_derivatives(&self, points: &[Complex64], out: &mut [Complex64]) {
+        for (value, &s) in out.iter_mut().zip(points) {
+            *value = self.log_derivative(s);
+        }
+    }
 }
 
 impl LogDerivative for crate::CharacteristicMatrix {
@@ -23,6 +32,10 @@ impl LogDerivative for crate::CharacteristicMatrix {
 
     fn log_derivative(&self, s: Complex64) -> Complex64 {
         crate::CharacteristicMatrix::log_derivative(self, s)
+    }
+
+    fn log_derivatives(&self, points: &[Complex64], out: &mut [Complex64]) {
+        crate::CharacteristicMatrix::log_derivatives(self, points, out)
     }
 }
 

@@ -10,12 +10,16 @@ use crate::plan::{Plan, UnitId};
 use crate::store::{Store, unit_rows};
 
 /// What [`execute`] did.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct ExecuteReport {
     /// Units computed now.
     pub computed_units: usize,
     /// Units taken from valid checkpoints of an earlier run (`resume`).
     pub resumed_units: usize,
+    /// The SHA-256 of every checkpoint file written or checked, by global
+    /// unit index (None for a unit outside the selection), for
+    /// [`Store::with_verified`]: the merge of the same run only parses them.
+    pub verified: Vec<Option<[u8; 32]>>,
 }
 
 /// Computes the units `selection` of `plan` on the current rayon pool and
@@ -34,24 +38,33 @@ pub fn execute(
 ) -> Result<ExecuteReport, SweepError> {
     let done = AtomicU64::new(0);
     let resumed = AtomicUsize::new(0);
-    selection.par_iter().with_max_len(1).try_for_each(|&unit| {
-        let map = &plan.maps()[unit.map];
-        let cells = match resume.then(|| store.load(plan, unit)).flatten() {
-            Some(checkpoint) => {
-                resumed.fetch_add(1, Ordering::Relaxed);
-                store.rows(plan, unit, &checkpoint)?;
-                checkpoint.unit.cells.len() as u64
-            }
-            None => {
-                let result = compute_unit(map, unit)?;
-                let (rows, count) = unit_rows(plan, unit, &result);
-                store.save(plan, unit, &result, &rows, count)?;
-                result.cells.len() as u64
-            }
-        };
-        progress(done.fetch_add(cells, Ordering::Relaxed) + cells);
-        Ok::<(), SweepError>(())
-    })?;
+    let digests: Vec<(usize, [u8; 32])> = selection
+        .par_iter()
+        .with_max_len(1)
+        .map(|&unit| {
+            let map = &plan.maps()[unit.map];
+            let global = map.first_unit() + unit.index;
+            let (cells, digest) = match resume.then(|| store.load_with_digest(plan, unit)).flatten() {
+                Some((checkpoint, digest)) => {
+                    resumed.fetch_add(1, Ordering::Relaxed);
+                    store.rows(plan, unit, &checkpoint)?;
+                    (checkpoint.unit.cells.len() as u64, digest)
+                }
+                None => {
+                    let result = compute_unit(map, unit)?;
+                    let (rows, count) = unit_rows(plan, unit, &result);
+                    let digest = store.save(plan, unit, &result, &rows, count)?;
+                    (result.cells.len() as u64, digest)
+                }
+            };
+            progress(done.fetch_add(cells, Ordering::Relaxed) + cells);
+            Ok::<_, SweepError>((global, digest))
+        })
+        .collect::<Result<_, _>>()?;
+    let mut verified = vec![None; plan.unit_count()];
+    for (global, digest) in digests {
+        verified[global] = Some(digest);
+    }
     let resumed_units = resumed.into_inner();
-    Ok(ExecuteReport { computed_units: selection.len() - resumed_units, resumed_units })
+    Ok(ExecuteReport { computed_units: selection.len() - resumed_units, resumed_units, verified })
 }

@@ -146,7 +146,7 @@ pub fn run_sweep(
             resumed_units: executed.resumed_units,
             shards: None,
         };
-        let report = merge::merge_map(&plan, 0, &store, out, run)?;
+        let report = merge::merge_map(&plan, 0, &store.clone().with_verified(executed.verified), out, run)?;
         store.remove()?;
         Ok(report)
     })
@@ -246,7 +246,7 @@ pub fn run_study(
             resumed_units: executed.resumed_units,
             shards: None,
         };
-        let report = write_study(study, &plan, &store, out, &run)?;
+        let report = write_study(study, &plan, &store.clone().with_verified(executed.verified), out, &run)?;
         store.remove()?;
         Ok(report)
     })

@@ -246,7 +246,7 @@ pub fn merge_shards(out: &Path, threads: usize) -> Result<MergeReport, SweepErro
             if let Some(global) = digests.iter().position(Option::is_none) {
                 return Err(half_written(global));
             }
-            let view = view.with_verified(digests.into_iter().flatten().collect());
+            let view = view.with_verified(digests);
             let report = write_study(&study, plan, &view, out, &run)?;
             Ok(Merged::Study(study, Box::new(report)))
         }

@@ -42,7 +42,7 @@ pub struct Store {
     /// SHA-256 of each unit's checkpoint file (by global index) as
     /// [`Self::verify`] found it valid: a file with these bytes is not
     /// checked again ([`Self::with_verified`]).
-    verified: Option<Arc<Vec<[u8; 32]>>>,
+    verified: Option<Arc<Vec<Option<[u8; 32]>>>>,
 }
 
 fn write_error(path: &Path, source: std::io::Error) -> SweepError {
@@ -110,7 +110,8 @@ impl Store {
     }
 
     /// Saves a finished unit: its rows block (`count` rows), then its
-    /// checkpoint with the checksums of both.
+    /// checkpoint with the checksums of both. Returns the SHA-256 of the
+    /// checkpoint file, for [`Self::with_verified`].
     pub fn save(
         &self,
         plan: &Plan,
@@ -118,7 +119,7 @@ impl Store {
         result: &UnitResult,
         rows: &[u8],
         count: u64,
-    ) -> Result<(), SweepError> {
+    ) -> Result<[u8; 32], SweepError> {
         let map = &plan.maps()[unit.map];
         let global = map.first_unit() + unit.index;
         let dir = self.unit_dir(global);
@@ -127,7 +128,7 @@ impl Store {
         let checkpoint = Checkpoint::new(map.fingerprint(), result.clone(), rows, count);
         let text = serde_json::to_string(&checkpoint).expect("checkpoints serialise");
         judder_io::atomic_write_unsynced(&self.checkpoint_path(global), text.as_bytes())?;
-        Ok(())
+        Ok(Sha256::digest(text.as_bytes()).into())
     }
 
     /// The checkpoint of `unit` if it exists, is intact (its checksum), belongs
@@ -139,15 +140,28 @@ impl Store {
     /// copies a rows file whose SHA-256 matches); None otherwise, so that
     /// the unit is recomputed. Never panics on a damaged file.
     pub fn load(&self, plan: &Plan, unit: UnitId) -> Option<Checkpoint> {
+        self.load_with_digest(plan, unit).map(|(checkpoint, _)| checkpoint)
+    }
+
+    /// [`Self::load`] with the SHA-256 of the checkpoint file, for
+    /// [`Self::with_verified`].
+    pub fn load_with_digest(&self, plan: &Plan, unit: UnitId) -> Option<(Checkpoint, [u8; 32])> {
         let global = plan.maps()[unit.map].first_unit() + unit.index;
         let bytes =
             judder_io::read_capped(&self.checkpoint_path(global), judder_results::MAX_JSON_BYTES).ok()?;
-        if let Some(verified) = &self.verified
-            && verified.get(global) == Some(&Sha256::digest(&bytes).into())
-        {
-            return serde_json::from_slice(&bytes).ok();
+        let digest: [u8; 32] = Sha256::digest(&bytes).into();
+        if self.is_verified(global, &digest) {
+            return serde_json::from_slice(&bytes).ok().map(|checkpoint| (checkpoint, digest));
         }
-        Self::check(plan, unit, &bytes).map(|(checkpoint, _)| checkpoint)
+        Self::check(plan, unit, &bytes).map(|(checkpoint, _)| (checkpoint, digest))
+    }
+
+    /// Whether `digest` is the verified digest of unit `global`'s checkpoint.
+    fn is_verified(&self, global: usize, digest: &[u8; 32]) -> bool {
+        self.verified
+            .as_ref()
+            .and_then(|verified| verified.get(global))
+            .is_some_and(|d| d.as_ref() == Some(digest))
     }
 
     /// [`Self::load`] with the unit's rows block ([`Self::rows`]): the
@@ -164,9 +178,7 @@ impl Store {
         else {
             return Ok(None);
         };
-        if let Some(verified) = &self.verified
-            && verified.get(global) == Some(&Sha256::digest(&bytes).into())
-        {
+        if self.is_verified(global, &Sha256::digest(&bytes).into()) {
             let Ok(checkpoint) = serde_json::from_slice(&bytes) else {
                 return Ok(None);
             };
@@ -186,11 +198,13 @@ impl Store {
     }
 
     /// The same store, trusting the checkpoint files whose SHA-256 is
-    /// `digests[global index]` as found by [`Self::verify`] (one per unit
-    /// of the plan): [`Self::load`] then only parses them. A merge checks
-    /// every unit once before it writes anything, and does not pay for the
-    /// checks again; a file changed since is checked in full.
-    pub fn with_verified(mut self, digests: Vec<[u8; 32]>) -> Self {
+    /// `digests[global index]`, as found by [`Self::verify`] or returned by
+    /// [`Self::save`] (one per unit of the plan, None for a unit not
+    /// verified): [`Self::load`] then only parses them. A merge checks
+    /// every unit once before it writes anything (or takes the digests of
+    /// the checkpoints its own run wrote), and does not pay for the checks
+    /// again; a file changed since is checked in full.
+    pub fn with_verified(mut self, digests: Vec<Option<[u8; 32]>>) -> Self {
         self.verified = Some(Arc::new(digests));
         self
     }
