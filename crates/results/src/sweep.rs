@@ -559,9 +559,59 @@ impl Checkpoint {
         }
     }
 
+    /// The compact JSON text of the checkpoint [`Self::new`] would make of
+    /// `unit`, equal to `serde_json::to_string` of it, with the unit
+    /// serialised once (for its checksum and as the text's last field)
+    /// instead of twice.
+    pub fn text(fingerprint: &str, unit: &UnitResult, rows: &[u8], count: u64) -> String {
+        let unit_json = serde_json::to_string(unit).expect("units serialise");
+        let string = |s: &str| serde_json::to_string(s).expect("strings serialise");
+        format!(
+            "{{\"fingerprint\":{},\"checksum\":{},\"rows_sha256\":{},\"rows\":{count},\"unit\":{unit_json}}}",
+            string(fingerprint),
+            string(&crate::sha256_hex(unit_json.as_bytes())),
+            string(&crate::sha256_hex(rows)),
+        )
+    }
+
     /// Whether `unit` still has the checksum it was saved with.
     pub fn intact(&self) -> bool {
         serde_json::to_string(&self.unit)
             .is_ok_and(|text| crate::sha256_hex(text.as_bytes()) == self.checksum)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The checkpoint text built around the unit's JSON is the serde text of
+    /// the checkpoint, so it reads back and its checksums hold.
+    #[test]
+    fn checkpoint_text_is_the_serialised_checkpoint() {
+        let root = |sigma: f64, branch| CellRoot { sigma, im: 10.000_123_4, branch };
+        let unit = UnitResult {
+            index: 7,
+            cells: vec![
+                Cell {
+                    speed_index: 3,
+                    hot_spots: 10,
+                    certified: true,
+                    roots: vec![root(0.0065, Branch::AntiPhase), root(-1e-7, Branch::InPhase)],
+                },
+                Cell { speed_index: 4, hot_spots: 10, certified: false, roots: vec![] },
+            ],
+            rates: vec![[1.000_02, 0.999_97]],
+            stats: WorkStats { cells: 2, newton_iterations: 9, ..WorkStats::default() },
+        };
+        let rows = b"41.39,10,anti-phase,0.0065,10.0001234,1.69,413.9,true\n";
+        for fingerprint in ["abc", "with \"quotes\" and \\ and \u{e9}"] {
+            let text = Checkpoint::text(fingerprint, &unit, rows, 1);
+            let checkpoint = Checkpoint::new(fingerprint, unit.clone(), rows, 1);
+            assert_eq!(text, serde_json::to_string(&checkpoint).unwrap());
+            let back: Checkpoint = serde_json::from_str(&text).unwrap();
+            assert!(back.intact());
+            assert_eq!(back, checkpoint);
+        }
     }
 }

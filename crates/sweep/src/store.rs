@@ -125,8 +125,7 @@ impl Store {
         let dir = self.unit_dir(global);
         std::fs::create_dir_all(&dir).map_err(|e| write_error(&dir, e))?;
         judder_io::atomic_write_unsynced(&self.rows_path(global), rows)?;
-        let checkpoint = Checkpoint::new(map.fingerprint(), result.clone(), rows, count);
-        let text = serde_json::to_string(&checkpoint).expect("checkpoints serialise");
+        let text = Checkpoint::text(map.fingerprint(), result, rows, count);
         judder_io::atomic_write_unsynced(&self.checkpoint_path(global), text.as_bytes())?;
         Ok(Sha256::digest(text.as_bytes()).into())
     }
