@@ -259,7 +259,7 @@ impl std::fmt::Display for Shard {
 
 /// The fingerprint of a map (see [`MapPlan::fingerprint`]).
 fn fingerprint(def: &SweepDefinition) -> String {
-    let canonical = serde_json::json!({
+    let mut canonical = serde_json::json!({
         "version": env!("CARGO_PKG_VERSION"),
         "params": ParamsDocument::full(def.params()),
         "speeds_hz": def.speeds(),
@@ -270,6 +270,12 @@ fn fingerprint(def: &SweepDefinition) -> String {
         "root_options": format!("{:?}", RootOptions::default()),
         "band_tolerances_hz": [EDGE_TOLERANCE_HZ, PEAK_TOLERANCE_HZ],
     });
+    if matches!(def.rates(), crate::RatesSpec::Thermal { .. }) {
+        canonical["rates_interpolation"] = serde_json::json!({
+            "node_spacing": crate::compute::RATE_NODE_SPACING,
+            "check_tolerance": crate::compute::RATE_CHECK_TOLERANCE,
+        });
+    }
     Sha256::digest(canonical.to_string().as_bytes()).iter().map(|b| format!("{b:02x}")).collect()
 }
 
