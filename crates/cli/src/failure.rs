@@ -28,17 +28,18 @@ impl Failure {
             Failure::Closed => return ExitCode::SUCCESS,
             Failure::Differs => return ExitCode::from(1),
         };
-        // The chain of causes, skipping any a message already quotes.
-        let mut message = error.to_string();
-        for cause in error.chain().skip(1) {
-            let text = cause.to_string();
-            if !message.contains(&text) {
-                message = format!("{message}: {text}");
-            }
-        }
-        let message = message.replace('\n', " ");
+        let message = judder_api::one_line(&*error);
         eprintln!("judder: error: {message}");
         ExitCode::from(code)
+    }
+}
+
+impl From<judder_api::ApiError> for Failure {
+    fn from(error: judder_api::ApiError) -> Self {
+        match error {
+            judder_api::ApiError::Input(e) => Failure::Input(anyhow::Error::from_boxed(e)),
+            judder_api::ApiError::Runtime(e) => Failure::Runtime(anyhow::Error::from_boxed(e)),
+        }
     }
 }
 

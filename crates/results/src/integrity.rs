@@ -27,6 +27,11 @@ impl<W: Write> HashingWriter<W> {
         Self { inner, hasher: Sha256::new(), bytes: 0 }
     }
 
+    /// The wrapped writer.
+    pub fn into_inner(self) -> W {
+        self.inner
+    }
+
     /// SHA-256 (hex) and length (bytes) of what was written so far.
     pub fn digest(&self) -> (String, u64) {
         (hex(&self.hasher.clone().finalize()), self.bytes)

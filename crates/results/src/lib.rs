@@ -8,7 +8,8 @@
 //! `judder bands`, resumption). Floats are written in their shortest
 //! round-trip text, so a file read back gives the numbers bit for bit.
 //!
-//! - a sweep: [`ROOTS_CSV`] ([`RootRow`]), [`RATES_CSV`] ([`RateRow`]),
+//! - a sweep: [`ROOTS_CSV`] ([`RootRow`]) and/or [`ROOTS_PARQUET`] (the same
+//!   rows, [`RootsParquetWriter`], [`read_roots`]), [`RATES_CSV`] ([`RateRow`]),
 //!   [`BANDS_JSON`] ([`BandsFile`]), [`SUMMARY_JSON`] ([`Summary`]),
 //!   [`SENSITIVITIES_JSON`] ([`SensitivitiesFile`]), and the per-unit
 //!   [`Checkpoint`]s of a running sweep;
@@ -30,6 +31,7 @@ mod headline;
 mod integrity;
 mod json;
 mod manifest;
+mod roots_parquet;
 mod sensitivity;
 mod shard;
 mod simulation;
@@ -55,6 +57,9 @@ pub use json::{MAX_JSON_BYTES, check_schema, read_json, to_json_text, write_json
 pub use manifest::{
     FileEntry, MANIFEST_JSON, MANIFEST_SCHEMA_VERSION, Manifest, RunEntry, RunWriter, begin_run, finish_run,
     verify_run,
+};
+pub use roots_parquet::{
+    ROOTS_PARQUET, RootsFormat, RootsParquetWriter, read_roots, read_roots_parquet, roots_file, roots_schema,
 };
 pub use sensitivity::{
     EdgeDoc, EdgeSensitivity, ParameterDoc, PeakDoc, PeakSensitivity, SENSITIVITIES_JSON,

@@ -46,6 +46,20 @@ pub enum SweepError {
         /// Files in it.
         checkpoints: usize,
     },
+    /// The run was cancelled ([`crate::Cancel`]) before every unit was done;
+    /// the finished units are kept as checkpoints.
+    #[error(
+        "cancelled: {done} of {units} units done, kept as checkpoints in {}; run again with resume to continue",
+        dir.display()
+    )]
+    Cancelled {
+        /// The checkpoint directory.
+        dir: PathBuf,
+        /// Units finished (computed or resumed) before the cancellation.
+        done: usize,
+        /// Units of the selection.
+        units: usize,
+    },
     /// The thermal model failed for a speed of the grid.
     #[error("thermal rates: {0}")]
     Thermal(String),

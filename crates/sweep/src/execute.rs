@@ -1,6 +1,7 @@
 //! Computing the units of a plan into a checkpoint store.
 
-use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 
@@ -8,6 +9,38 @@ use crate::SweepError;
 use crate::compute::compute_unit;
 use crate::plan::{Plan, UnitId};
 use crate::store::{Store, unit_rows};
+
+/// A flag that stops a run between units: set it (from any thread, e.g. a
+/// signal handler's or the Python module's on Ctrl-C) and the workers start
+/// no further unit; the units being computed finish and are saved, and the
+/// run returns [`SweepError::Cancelled`], so a later run with `resume`
+/// continues from there. Clones share the flag.
+#[derive(Debug, Clone, Default)]
+pub struct Cancel(Arc<AtomicBool>);
+
+impl Cancel {
+    /// A flag not set.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Asks the run to stop.
+    pub fn cancel(&self) {
+        self.0.store(true, Ordering::SeqCst);
+    }
+
+    /// Whether the run was asked to stop.
+    pub fn is_cancelled(&self) -> bool {
+        self.0.load(Ordering::SeqCst)
+    }
+}
+
+/// Two handles are equal when they share the flag.
+impl PartialEq for Cancel {
+    fn eq(&self, other: &Self) -> bool {
+        Arc::ptr_eq(&self.0, &other.0)
+    }
+}
 
 /// What [`execute`] did.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -24,17 +57,23 @@ pub struct ExecuteReport {
 /// against the checkpoint's checksum, formatted again when it differs).
 /// Nothing is kept in memory.
 /// `progress` is called with the number of cells done so far, from any
-/// thread.
+/// thread. Once `cancel` is set no further unit starts, and the run returns
+/// [`SweepError::Cancelled`] after the units under way are saved.
 pub fn execute(
     plan: &Plan,
     selection: &[UnitId],
     store: &Store,
     resume: bool,
+    cancel: &Cancel,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<ExecuteReport, SweepError> {
     let done = AtomicU64::new(0);
     let resumed = AtomicUsize::new(0);
+    let finished = AtomicUsize::new(0);
     selection.par_iter().with_max_len(1).try_for_each(|&unit| {
+        if cancel.is_cancelled() {
+            return Ok(());
+        }
         let map = &plan.maps()[unit.map];
         let cells = match resume.then(|| store.load(plan, unit)).flatten() {
             Some(checkpoint) => {
@@ -49,9 +88,18 @@ pub fn execute(
                 result.cells.len() as u64
             }
         };
+        finished.fetch_add(1, Ordering::Relaxed);
         progress(done.fetch_add(cells, Ordering::Relaxed) + cells);
         Ok::<(), SweepError>(())
     })?;
+    let finished = finished.into_inner();
+    if finished < selection.len() {
+        return Err(SweepError::Cancelled {
+            dir: store.dir().to_owned(),
+            done: finished,
+            units: selection.len(),
+        });
+    }
     let resumed_units = resumed.into_inner();
     Ok(ExecuteReport { computed_units: selection.len() - resumed_units, resumed_units })
 }

@@ -38,6 +38,8 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 pub use error::SweepError;
+pub use execute::Cancel;
+pub use judder_results::RootsFormat;
 pub use onedim::SearchFailure;
 pub use plan::{MAX_SHARDS, MapPlan, Plan, Shard, UnitId};
 pub use shard::{MergeReport, merge_shards, run_shard};
@@ -71,6 +73,10 @@ pub struct RunOptions {
     pub max_cells: u64,
     /// Run grids above `max_cells` anyway.
     pub force: bool,
+    /// Stops the run between units when set (see [`Cancel`]).
+    pub cancel: Cancel,
+    /// Which roots files to write (roots.csv by default).
+    pub roots: RootsFormat,
 }
 
 impl RunOptions {
@@ -84,6 +90,8 @@ impl RunOptions {
             threads: 0,
             max_cells: DEFAULT_MAX_CELLS,
             force: false,
+            cancel: Cancel::new(),
+            roots: RootsFormat::Csv,
         }
     }
 }
@@ -138,13 +146,14 @@ pub fn run_sweep(
     let plan = Plan::single(def.clone());
     pool.install(|| {
         let units: Vec<UnitId> = plan.all_units().collect();
-        let executed = execute::execute(&plan, &units, &store, options.resume, progress)?;
+        let executed = execute::execute(&plan, &units, &store, options.resume, &options.cancel, progress)?;
         let run = RunContext {
             started,
             grid_s: started.elapsed().as_secs_f64(),
             threads,
             resumed_units: executed.resumed_units,
             shards: None,
+            roots: options.roots,
         };
         let report = merge::merge_map(&plan, 0, &store, out, run)?;
         store.remove()?;
@@ -238,13 +247,14 @@ pub fn run_study(
     pool.install(|| {
         judder_results::begin_run(out, judder_results::STUDY_RUN)?;
         let units: Vec<UnitId> = plan.all_units().collect();
-        let executed = execute::execute(&plan, &units, &store, options.resume, progress)?;
+        let executed = execute::execute(&plan, &units, &store, options.resume, &options.cancel, progress)?;
         let run = RunContext {
             started,
             grid_s: started.elapsed().as_secs_f64(),
             threads,
             resumed_units: executed.resumed_units,
             shards: None,
+            roots: options.roots,
         };
         let report = write_study(study, &plan, &store, out, &run)?;
         store.remove()?;

@@ -1,5 +1,5 @@
-//! Assembling the files of a map from its units' checkpoints: roots.csv,
-//! bands.json, rates.csv and summary.json.
+//! Assembling the files of a map from its units' checkpoints: roots.csv
+//! and/or roots.parquet, bands.json, rates.csv and summary.json.
 
 use std::path::Path;
 use std::time::Instant;
@@ -8,8 +8,9 @@ use judder_io::{AtomicFile, ParamsDocument};
 use judder_model::{ThermalRates, natural_modes};
 use judder_results::{
     BANDS_JSON, BandsFile, CRITICAL_SPEEDS_CSV, Counts, FileEntry, GROWTH_MAP_CSV, HashingWriter,
-    NaturalModeDoc, PEAKS_CSV, RATES_CSV, ROOTS_CSV, RateRow, RootRow, Row, RunInfo, SENSITIVITIES_JSON,
-    SUMMARY_JSON, SWEEP_RUN, Summary, SweepInfo, WorkStats, begin_run, finish_run, rows_block, to_json_text,
+    NaturalModeDoc, PEAKS_CSV, RATES_CSV, ROOTS_CSV, RateRow, RootRow, RootsFormat, RootsParquetWriter, Row,
+    RunInfo, SENSITIVITIES_JSON, SUMMARY_JSON, SWEEP_RUN, Summary, SweepInfo, WorkStats, begin_run,
+    finish_run, rows_block, to_json_text,
 };
 
 use crate::bands::BandAnalysis;
@@ -31,6 +32,8 @@ pub struct RunContext {
     /// The shards of a sharded run, by index (`judder merge`); None for an
     /// unsharded run.
     pub shards: Option<Vec<judder_results::ShardRunInfo>>,
+    /// Which roots files to write: roots.csv, roots.parquet or both.
+    pub roots: RootsFormat,
 }
 
 /// What a map's merge wrote.
@@ -75,14 +78,17 @@ pub fn merge_map_with(
     let thermal = matches!(def.rates(), RatesSpec::Thermal { .. });
     // Streamed into temporary files, renamed into place after the last
     // unit: a missing unit leaves the directory as it was.
-    let mut roots_file = HashedFile::create(out, ROOTS_CSV)?;
+    let mut roots_file = if run.roots.csv() { Some(HashedFile::create(out, ROOTS_CSV)?) } else { None };
+    let mut parquet_file = if run.roots.parquet() { Some(RootsParquetWriter::create(out)?) } else { None };
     let mut map_file = HashedFile::create(out, GROWTH_MAP_CSV)?;
     let header: Vec<String> = std::iter::once("speed_hz".to_owned())
         .chain(def.hot_spots().iter().map(|n| format!("n{n}")))
         .collect();
     map_file.write(format!("{}\n", header.join(",")).as_bytes())?;
     let mut rates_file = if thermal { Some(HashedFile::create(out, RATES_CSV)?) } else { None };
-    roots_file.write(format!("{}\n", RootRow::header_line()).as_bytes())?;
+    if let Some(file) = roots_file.as_mut() {
+        file.write(format!("{}\n", RootRow::header_line()).as_bytes())?;
+    }
     if let Some(file) = rates_file.as_mut() {
         file.write(format!("{}\n", RateRow::header_line()).as_bytes())?;
     }
@@ -90,8 +96,13 @@ pub fn merge_map_with(
     let mut work = WorkStats::default();
     let mut roots = 0;
     let mut consume = |loaded: Vec<LoadedUnit>| -> Result<(), SweepError> {
-        for LoadedUnit { unit, checkpoint, rows, growth_map } in loaded {
-            roots_file.write(&rows)?;
+        for LoadedUnit { unit, checkpoint, rows, root_rows, growth_map } in loaded {
+            if let Some(file) = roots_file.as_mut() {
+                file.write(&rows)?;
+            }
+            if let Some(file) = parquet_file.as_mut() {
+                file.write_group(&root_rows)?;
+            }
             map_file.write(&growth_map)?;
             roots += checkpoint.rows;
             let result = &checkpoint.unit;
@@ -123,14 +134,18 @@ pub fn merge_map_with(
     let batches: Vec<&[UnitId]> =
         units.chunks(LOAD_BATCH_PER_THREAD * rayon::current_num_threads()).collect();
     let mut next = match batches.first() {
-        Some(batch) => load_units(plan, store, batch)?,
+        Some(batch) => load_units(plan, store, batch, run.roots.parquet())?,
         None => Vec::new(),
     };
     for k in 0..batches.len() {
         let current = std::mem::take(&mut next);
         let (written, loaded) = rayon::join(
             || consume(current),
-            || batches.get(k + 1).map_or(Ok(Vec::new()), |batch| load_units(plan, store, batch)),
+            || {
+                batches
+                    .get(k + 1)
+                    .map_or(Ok(Vec::new()), |batch| load_units(plan, store, batch, run.roots.parquet()))
+            },
         );
         written?;
         next = loaded?;
@@ -144,7 +159,12 @@ pub fn merge_map_with(
     let bands_started = Instant::now();
     let crate::bands::BandsOutput { bands, stats: band_stats, sensitivities } = analysis.finish();
     let bands_s = bands_started.elapsed().as_secs_f64();
-    files.push(roots_file.commit()?);
+    if let Some(file) = roots_file {
+        files.push(file.commit()?);
+    }
+    if let Some(file) = parquet_file {
+        files.push(file.commit()?);
+    }
     files.push(map_file.commit()?);
     if let Some(file) = rates_file {
         files.push(file.commit()?);
@@ -206,14 +226,22 @@ struct LoadedUnit {
     checkpoint: judder_results::Checkpoint,
     /// Its block of roots.csv.
     rows: Vec<u8>,
+    /// Its rows for roots.parquet (empty when none is written).
+    root_rows: Vec<RootRow>,
     /// Its rows of growth_map.csv.
     growth_map: Vec<u8>,
 }
 
 /// Loads `batch` on the current pool, in order: each unit's valid
 /// checkpoint, rows block and growth-map rows; the first unit (in order)
-/// without a valid checkpoint is an error.
-fn load_units(plan: &Plan, store: &Store, batch: &[UnitId]) -> Result<Vec<LoadedUnit>, SweepError> {
+/// without a valid checkpoint is an error. With `parquet`, also each unit's
+/// rows as structs.
+fn load_units(
+    plan: &Plan,
+    store: &Store,
+    batch: &[UnitId],
+    parquet: bool,
+) -> Result<Vec<LoadedUnit>, SweepError> {
     use rayon::prelude::*;
     let loaded: Vec<Result<LoadedUnit, SweepError>> = batch
         .par_iter()
@@ -233,7 +261,9 @@ fn load_units(plan: &Plan, store: &Store, batch: &[UnitId]) -> Result<Vec<Loaded
                     (0..strips).map(|strip| &cells[strip * per_strip + j]).collect();
                 growth_map.extend_from_slice(growth_map_row(m.def().speeds().at(k), &at).as_bytes());
             }
-            Ok(LoadedUnit { unit, checkpoint, rows, growth_map })
+            let root_rows =
+                if parquet { crate::store::unit_root_rows(plan, unit, &checkpoint.unit) } else { Vec::new() };
+            Ok(LoadedUnit { unit, checkpoint, rows, root_rows, growth_map })
         })
         .collect();
     loaded.into_iter().collect()

@@ -130,7 +130,8 @@ pub fn run_shard(
     write_json(&record, &doc)?;
     let pool = thread_pool(options.threads)?;
     let threads = pool.current_num_threads();
-    let executed = pool.install(|| execute::execute(plan, &units, &store, options.resume, progress))?;
+    let executed =
+        pool.install(|| execute::execute(plan, &units, &store, options.resume, &options.cancel, progress))?;
     doc.units_done = units.len();
     doc.complete = true;
     doc.run = Some(ShardRunInfo {
@@ -225,6 +226,7 @@ pub fn merge_shards(out: &Path, threads: usize) -> Result<MergeReport, SweepErro
         threads,
         resumed_units: shards.iter().map(|s| s.resumed_units).sum(),
         shards: Some(shards.clone()),
+        roots: judder_results::RootsFormat::Csv,
     };
     let view = Store::sharded(out, count);
     let merged = pool.install(|| match resolved.run {

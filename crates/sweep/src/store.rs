@@ -282,6 +282,12 @@ impl Store {
 /// branch by σ, largest first), and their number. A unit covers
 /// consecutive speeds, so its rows are one contiguous block of the file.
 pub fn unit_rows(plan: &Plan, unit: UnitId, result: &UnitResult) -> (Vec<u8>, u64) {
+    let rows = unit_root_rows(plan, unit, result);
+    (rows_block(&rows), rows.len() as u64)
+}
+
+/// The rows of [`unit_rows`] as structs (for roots.parquet).
+pub fn unit_root_rows(plan: &Plan, unit: UnitId, result: &UnitResult) -> Vec<RootRow> {
     let def = plan.maps()[unit.map].def();
     let strips = def.hot_spots().len();
     let per_strip = result.cells.len() / strips.max(1);
@@ -306,5 +312,5 @@ pub fn unit_rows(plan: &Plan, unit: UnitId, result: &UnitResult) -> (Vec<u8>, u6
             }
         }
     }
-    (rows_block(&rows), rows.len() as u64)
+    rows
 }

@@ -50,9 +50,11 @@ impl Results {
             return Err(ResultsError::Read { path: dir.to_owned(), source }.into());
         }
         let present = |name: &str| dir.join(name).exists();
+        // A sweep's roots are in roots.csv or roots.parquet.
+        let roots = judder_results::roots_file(dir).unwrap_or(ROOTS_CSV);
         // A companion file without the file that marks its run.
         for (marker, companions) in
-            [(ROOTS_CSV, &["bands.json", "summary.json"][..]), (WAVEFORM_CSV, &[SIMULATION_JSON][..])]
+            [(roots, &["bands.json", "summary.json"][..]), (WAVEFORM_CSV, &[SIMULATION_JSON][..])]
         {
             if let Some(companion) = companions.iter().find(|c| present(c))
                 && !present(marker)
@@ -60,7 +62,7 @@ impl Results {
                 return Err(missing(dir, marker, companion));
             }
         }
-        let sweep = if present(ROOTS_CSV) { Some(SweepData::load(dir)?) } else { None };
+        let sweep = if present(roots) { Some(SweepData::load(dir)?) } else { None };
         let thermal = if present(THERMAL_CSV) { Some(ThermalData::load(dir)?) } else { None };
         let sim = if present(WAVEFORM_CSV) { Some(SimData::load(dir)?) } else { None };
         let study = if present(STUDY_JSON) { Some(StudyData::load(dir)?) } else { None };

@@ -68,8 +68,9 @@ impl SweepData {
     /// summary.json must all be there, rates.csv and the exports are read
     /// (verified) when present.
     pub fn load(dir: &Path) -> Result<Self, ChartError> {
-        require(dir, ROOTS_CSV, &[BANDS_JSON, SUMMARY_JSON])?;
-        let mut files = vec![ROOTS_CSV, BANDS_JSON, SUMMARY_JSON];
+        let roots_file = judder_results::roots_file(dir).unwrap_or(ROOTS_CSV);
+        require(dir, roots_file, &[BANDS_JSON, SUMMARY_JSON])?;
+        let mut files = vec![roots_file, BANDS_JSON, SUMMARY_JSON];
         let exports: Vec<&'static str> = [CRITICAL_SPEEDS_CSV, PEAKS_CSV, GROWTH_MAP_CSV]
             .into_iter()
             .filter(|name| dir.join(name).exists())
@@ -79,7 +80,7 @@ impl SweepData {
             files.push(RATES_CSV);
         }
         super::verify(dir, SWEEP_RUN, &files)?;
-        let (series, rightmost, others) = read_roots(&dir.join(ROOTS_CSV))?;
+        let (series, rightmost, others) = read_roots(dir)?;
         let bands = BandsFile::read(dir)?;
         let summary = Summary::read(dir)?;
         let params = summary.params.resolve().map_err(|e| ResultsError::Malformed {
@@ -126,11 +127,12 @@ impl SweepData {
 
 type Roots = (Vec<Series>, Vec<Verdict>, Vec<RootRow>);
 
-fn read_roots(path: &Path) -> Result<Roots, ChartError> {
+/// The roots of roots.csv, or of roots.parquet when there is no CSV.
+fn read_roots(dir: &Path) -> Result<Roots, ChartError> {
     let mut series: BTreeMap<(u32, usize), Series> = BTreeMap::new();
     let mut verdicts: BTreeMap<u32, Verdict> = BTreeMap::new();
     let mut others = Vec::new();
-    let rows = judder_results::read_csv(path, |row: RootRow| {
+    let rows = judder_results::read_roots(dir, |row: RootRow| {
         if row.hot_spots == 0 {
             return Err("hot_spots 0 is not a hot-spot number".into());
         }
@@ -176,7 +178,7 @@ fn read_roots(path: &Path) -> Result<Roots, ChartError> {
     })?;
     if rows == 0 {
         return Err(ResultsError::Malformed {
-            path: path.to_owned(),
+            path: dir.join(judder_results::roots_file(dir).unwrap_or(ROOTS_CSV)),
             message: "no roots (only a header)".into(),
         }
         .into());

@@ -18,10 +18,10 @@ pub mod thermal;
 
 use std::path::PathBuf;
 
-use judder_io::{ParamsDocument, Setting};
-use judder_model::{Group, Params, ThermalRates};
+use judder_io::Setting;
+use judder_model::{Params, ThermalRates};
 
-use crate::failure::{Failure, InputContext};
+use crate::failure::Failure;
 
 /// `--params FILE` and `--set KEY=VALUE`, shared by every command that
 /// needs a parameter set.
@@ -47,56 +47,32 @@ fn parse_setting(text: &str) -> Result<Setting, String> {
 }
 
 impl ParamsArg {
-    /// The parameter document: the file's keys (or none), then the
-    /// mechanical and thermal settings. Rate settings are left to
-    /// [`Self::rates`].
-    pub fn document(&self) -> Result<ParamsDocument, Failure> {
-        let mut doc = match &self.params {
-            Some(path) => judder_io::load_document(path).input()?,
-            None => ParamsDocument::default(),
-        };
-        for setting in self.set.iter().filter(|s| s.key.group() != Group::Rates) {
-            doc.set(setting.key, setting.value);
+    /// The library's view of these flags.
+    pub fn input(&self) -> judder_api::ParamsInput {
+        judder_api::ParamsInput {
+            source: match &self.params {
+                Some(path) => judder_api::ParamsSource::File(path.clone()),
+                None => judder_api::ParamsSource::Paper,
+            },
+            settings: self.set.clone(),
         }
-        Ok(doc)
     }
 
     /// The resolved, validated parameters.
     pub fn load(&self) -> Result<Params, Failure> {
-        let origin = self.params.as_ref().map_or("--set".to_owned(), |p| p.display().to_string());
-        self.document()?.resolve().map_err(|source| judder_io::IoError::Param { origin, source }).input()
+        Ok(self.input().load()?)
     }
 
     /// The thermal rates: `alpha`, `beta` (from the command's flags) with
     /// any `--set rates.alpha` / `rates.beta` applied; a rate given both ways
     /// is refused.
     pub fn rates(&self, alpha: Option<f64>, beta: Option<f64>) -> Result<ThermalRates, Failure> {
-        let mut rates = ThermalRates { alpha: alpha.unwrap_or(1.0), beta: beta.unwrap_or(1.0) };
-        for setting in self.set.iter().filter(|s| s.key.group() == Group::Rates) {
-            let flag = match setting.key {
-                judder_model::ParamKey::Alpha => alpha.map(|_| "--alpha"),
-                _ => beta.map(|_| "--beta"),
-            };
-            if let Some(flag) = flag {
-                return Err(anyhow::anyhow!("give {flag} or --set {}, not both", setting.key.info().key))
-                    .input();
-            }
-            setting.key.set_rate(&mut rates, setting.value).input()?;
-        }
-        rates.validate().input()?;
-        Ok(rates)
+        Ok(self.input().rates(alpha, beta)?)
     }
 
     /// Refuses `--set rates.*` for a command that does not use α, β.
     pub fn without_rates(&self, command: &str) -> Result<(), Failure> {
-        match self.set.iter().find(|s| s.key.group() == Group::Rates) {
-            Some(s) => Err(anyhow::anyhow!(
-                "--set {}: judder {command} does not use the thermal rates α, β",
-                s.key.info().key
-            ))
-            .input(),
-            None => Ok(()),
-        }
+        Ok(self.input().without_rates(command)?)
     }
 }
 

@@ -1,14 +1,11 @@
 //! `judder roots`: every root of one strip at one speed.
 
-use judder_det::{
-    CharacteristicMatrix, DEFAULT_SIGMA_RANGE, DetError, ILL_CONDITIONED, Phasor, RootDerivatives,
-    RootOptions, StripSolution, solve_strip,
-};
+use judder_api::{RootSensitivity, RootsRequest};
+use judder_det::{DEFAULT_SIGMA_RANGE, ILL_CONDITIONED, Phasor, StripSolution};
 use judder_results::format::engineering;
-use serde::Serialize;
 
 use super::{ParamsArg, print_json};
-use crate::failure::{Failure, InputContext};
+use crate::failure::Failure;
 use crate::output::{out, outln};
 use crate::table::Table;
 
@@ -59,184 +56,26 @@ pub struct Args {
     json: bool,
 }
 
-/// Version of the `judder roots --json` layout.
-const ROOTS_SCHEMA_VERSION: u32 = 1;
-
-#[derive(Serialize)]
-struct RootsJson {
-    schema_version: u32,
-    speed_hz: f64,
-    hot_spots: u32,
-    region: RegionJson,
-    /// The argument-principle count; null when no contour was integrated.
-    count: Option<usize>,
-    certified: bool,
-    certificate: CertificateJson,
-    roots: Vec<RootJson>,
-}
-
-#[derive(Serialize)]
-struct CertificateJson {
-    status: &'static str,
-    reason: String,
-}
-
-#[derive(Serialize)]
-struct RegionJson {
-    sigma_min: f64,
-    sigma_max: f64,
-    im_min: f64,
-    im_max: f64,
-}
-
-#[derive(Serialize)]
-struct RootJson {
-    sigma: f64,
-    im: f64,
-    growth_per_s: f64,
-    frequency_hz: f64,
-    branch: &'static str,
-    mode: ModeJson,
-    /// With --sensitivity: the root's condition figure (≥ 1).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    condition: Option<f64>,
-    /// With --sensitivity: whether the root is nearly double.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    ill_conditioned: Option<bool>,
-    /// With --sensitivity: ranked by |growth_change_per_percent|; empty
-    /// when ill-conditioned.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    sensitivity: Option<Vec<SensitivityJson>>,
-}
-
-#[derive(Serialize)]
-struct SensitivityJson {
-    param: &'static str,
-    unit: &'static str,
-    value: f64,
-    d_growth_per_s: f64,
-    d_frequency_hz: f64,
-    growth_change_per_percent: f64,
-}
-
-/// A root's sensitivities, or None (with its condition) when nearly double.
-struct RootSensitivity {
-    condition: f64,
-    ranked: Option<Vec<judder_det::ParameterSensitivity>>,
-}
-
-fn sensitivities(matrix: &CharacteristicMatrix, strip: &StripSolution) -> Vec<RootSensitivity> {
-    strip
-        .roots
-        .iter()
-        .map(|root| {
-            let derivatives = RootDerivatives::at(matrix, root.s);
-            RootSensitivity {
-                condition: derivatives.condition,
-                ranked: (!derivatives.ill_conditioned()).then(|| derivatives.ranked(matrix)),
-            }
-        })
-        .collect()
-}
-
-#[derive(Serialize)]
-struct ModeJson {
-    x1: PhasorJson,
-    x2: PhasorJson,
-    x3: PhasorJson,
-    u_i: PhasorJson,
-    u_o: PhasorJson,
-}
-
-#[derive(Serialize)]
-struct PhasorJson {
-    amplitude: f64,
-    phase_deg: f64,
-}
-
-impl From<Phasor> for PhasorJson {
-    fn from(p: Phasor) -> Self {
-        Self { amplitude: p.amplitude, phase_deg: p.phase_deg }
-    }
-}
-
-fn to_json(speed_hz: f64, strip: &StripSolution, sensitivity: Option<&[RootSensitivity]>) -> RootsJson {
-    RootsJson {
-        schema_version: ROOTS_SCHEMA_VERSION,
-        speed_hz,
-        hot_spots: strip.hot_spots,
-        region: RegionJson {
-            sigma_min: strip.region.sigma_min,
-            sigma_max: strip.region.sigma_max,
-            im_min: strip.region.im_min,
-            im_max: strip.region.im_max,
-        },
-        count: strip.count,
-        certified: strip.certified(),
-        certificate: CertificateJson {
-            status: strip.certificate.status(),
-            reason: strip.certificate.reason(),
-        },
-        roots: strip
-            .roots
-            .iter()
-            .enumerate()
-            .map(|(i, r)| RootJson {
-                sigma: r.s.re,
-                im: r.s.im,
-                growth_per_s: r.growth_per_s,
-                frequency_hz: r.frequency_hz,
-                branch: r.branch.name(),
-                mode: ModeJson {
-                    x1: r.mode.x1.into(),
-                    x2: r.mode.x2.into(),
-                    x3: r.mode.x3.into(),
-                    u_i: r.mode.u_i.into(),
-                    u_o: r.mode.u_o.into(),
-                },
-                condition: sensitivity.map(|s| s[i].condition),
-                ill_conditioned: sensitivity.map(|s| s[i].ranked.is_none()),
-                sensitivity: sensitivity.map(|s| {
-                    s[i].ranked
-                        .iter()
-                        .flatten()
-                        .map(|p| SensitivityJson {
-                            param: p.parameter.name(),
-                            unit: p.parameter.unit(),
-                            value: p.value,
-                            d_growth_per_s: p.d_growth_per_s,
-                            d_frequency_hz: p.d_frequency_hz,
-                            growth_change_per_percent: p.growth_change_per_percent,
-                        })
-                        .collect()
-                }),
-            })
-            .collect(),
-    }
-}
-
 /// The hot-spot number as a strip index, with the library's message.
 pub fn hot_spots(n: i64) -> Result<u32, Failure> {
-    if n < 1 {
-        return Err(DetError::HotSpots(n)).input();
-    }
-    if n > judder_det::MAX_HOT_SPOTS {
-        return Err(DetError::HotSpotsTooLarge(n)).input();
-    }
-    Ok(n as u32)
+    Ok(judder_api::check_hot_spots(n)?)
 }
 
 pub fn run(args: &Args) -> Result<(), Failure> {
-    let params = args.params.load()?;
-    let n = hot_spots(args.hot_spots)?;
-    let rates = args.params.rates(args.alpha, args.beta)?;
-    let matrix = CharacteristicMatrix::new(&params.mechanical, args.speed_hz, rates).input()?;
-    let strip =
-        solve_strip(&matrix, n, (args.sigma_min, args.sigma_max), &[], &RootOptions::default()).input()?;
-    let sensitivity = args.sensitivity.then(|| sensitivities(&matrix, &strip));
+    let request = RootsRequest {
+        speed_hz: args.speed_hz,
+        hot_spots: args.hot_spots,
+        sigma_range: (args.sigma_min, args.sigma_max),
+        alpha: args.alpha,
+        beta: args.beta,
+        sensitivity: args.sensitivity,
+    };
+    let outcome = judder_api::roots(&args.params.input(), &request)?;
     if args.json {
-        return print_json(&to_json(args.speed_hz, &strip, sensitivity.as_deref()));
+        return print_json(&outcome.to_json());
     }
+    let strip = &outcome.strip;
+    let n = strip.hot_spots;
     let r = &strip.region;
     let found = strip.roots.len();
     let verdict = if strip.certified() {
@@ -286,8 +125,8 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         ]);
     }
     out!("{}", modes.render())?;
-    if let Some(sensitivity) = sensitivity {
-        print_sensitivities(&strip, &sensitivity)?;
+    if let Some(sensitivity) = &outcome.sensitivity {
+        print_sensitivities(strip, sensitivity)?;
     }
     Ok(())
 }

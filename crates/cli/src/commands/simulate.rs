@@ -5,20 +5,16 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use judder_model::Params;
+use judder_api::{SimOutcome, SimPrepared, SimRequest};
 use judder_results::format::engineering;
 use judder_results::{
-    AgreementDoc, GrowthFitDoc, HOTSPOTS_CSV, HotSpotMapDoc, HotSpotRow, LinearDoc, PROFILE_CSV, ProfileRow,
-    RunWriter, SIMULATION_JSON, SIMULATION_RUN, SIMULATION_SCHEMA_VERSION, SPECTRUM_CSV, SimulationDoc,
-    SpectrumDoc, SpectrumRow, WAVEFORM_CSV, WaveformRow,
+    HOTSPOTS_CSV, HotSpotRow, PROFILE_CSV, ProfileRow, RunWriter, SIMULATION_JSON, SIMULATION_RUN,
+    SPECTRUM_CSV, SpectrumRow, WAVEFORM_CSV, WaveformRow,
 };
-use judder_sim::{
-    Analysis, AnalysisOptions, DEFAULT_DTV_M, DEFAULT_DURATION_S, DEFAULT_INITIAL_X1_M, HotSpotMap,
-    InitialState, Plan, Run, SimConfig, SimError,
-};
+use judder_sim::{DEFAULT_DTV_M, DEFAULT_DURATION_S, DEFAULT_INITIAL_X1_M};
 
 use super::{ParamsArg, print_json};
-use crate::failure::{Failure, InputContext};
+use crate::failure::Failure;
 use crate::output::{out, outln};
 use crate::table::Table;
 
@@ -92,35 +88,22 @@ pub struct Args {
     json: bool,
 }
 
-const MAP_NOTE: &str = "the linear model fixes only the shape of the expansion pattern, not its size: \
-                        u_i and u_o are scaled so that the thickness variation (peak-to-peak of u_i + u_o) \
-                        equals dtv_um, and each face's rise is u/(a*H/2) on top of the Section 2 face \
-                        temperature at the last pad exit";
-
-/// Everything a run produced, for the summary and the files.
-struct Outcome {
-    run: Run,
-    analysis: Analysis,
-    map: HotSpotMap,
-    json: SimulationDoc,
-}
-
 pub fn run(args: &Args) -> Result<(), Failure> {
-    let params = args.params.load()?;
-    let hot_spots_max = super::roots::hot_spots(args.hot_spots_max)?;
-    let config = config(args)?;
-    let plan = config.plan(&params.mechanical).input()?;
-    if !(args.dtv_um.is_finite() && args.dtv_um > 0.0) {
-        return Err(anyhow::anyhow!(
-            "thickness variation --dtv-um must be a positive number of µm, got {}",
-            args.dtv_um
-        ))
-        .input();
-    }
+    let request = SimRequest {
+        speed_hz: args.speed_hz,
+        duration_s: args.duration,
+        steps_per_rev: args.steps_per_rev,
+        alpha: args.alpha,
+        beta: args.beta,
+        initial_x1_m: args.initial_x1,
+        hot_spots_max: args.hot_spots_max,
+        dtv_um: args.dtv_um,
+    };
+    let prepared = judder_api::prepare_simulation(&args.params.input(), &request)?;
     if let Some(dir) = &args.out {
         super::create_output_dir(dir)?;
     }
-    let outcome = simulate(args, &params, &config, &plan, hot_spots_max)?;
+    let outcome = simulate(&prepared)?;
     if let Some(dir) = &args.out {
         write_files(dir, &outcome)?;
     }
@@ -131,38 +114,9 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     Ok(())
 }
 
-fn config(args: &Args) -> Result<SimConfig, Failure> {
-    let steps_per_rev = match args.steps_per_rev {
-        Some(m) if m < 1 => {
-            return Err(anyhow::anyhow!("steps per revolution --steps-per-rev must be positive, got {m}"))
-                .input();
-        }
-        Some(m) => Some(usize::try_from(m).map_err(anyhow::Error::from).input()?),
-        None => None,
-    };
-    let mut config = SimConfig::new(args.speed_hz, args.duration);
-    config.steps_per_rev = steps_per_rev;
-    config.rates = args.params.rates(args.alpha, args.beta)?;
-    config.initial = InitialState { x: [args.initial_x1, 0.0, 0.0], ..InitialState::default() };
-    Ok(config)
-}
-
-/// Errors of the library that follow from the input (exit 2) or from the
-/// run itself (overflow: exit 1).
-fn classify(error: SimError) -> Failure {
-    match error {
-        SimError::NotFinite { .. } => Failure::Runtime(error.into()),
-        other => Failure::Input(other.into()),
-    }
-}
-
-fn simulate(
-    args: &Args,
-    params: &Params,
-    config: &SimConfig,
-    plan: &Plan,
-    hot_spots_max: u32,
-) -> Result<Outcome, Failure> {
+/// Runs the simulation with a progress bar on a terminal.
+fn simulate(prepared: &SimPrepared) -> Result<SimOutcome, Failure> {
+    let plan = &prepared.plan;
     let bar = ProgressBar::new(plan.steps as u64);
     if std::io::stderr().is_terminal() {
         bar.set_style(
@@ -174,99 +128,12 @@ fn simulate(
     } else {
         bar.set_draw_target(ProgressDrawTarget::hidden());
     }
-    let run = judder_sim::simulate_with_progress(&params.mechanical, config, |p| {
-        bar.set_position(p.steps_done as u64)
-    })
-    .map_err(classify)?;
+    let outcome = prepared.run(|p| bar.set_position(p.steps_done as u64))?;
     bar.finish_and_clear();
-
-    let options = AnalysisOptions {
-        spectrum_window_s: AnalysisOptions::default().spectrum_window_s.min(plan.duration_s),
-        ..AnalysisOptions::default()
-    };
-    let analysis = judder_sim::analyse(&run, &options).map_err(classify)?;
-    let linear =
-        judder_sim::rightmost_root(&params.mechanical, plan.speed_hz, config.rates, 1..=hot_spots_max)
-            .map_err(classify)?;
-    let exit = judder_sim::pad_exit_temperatures(&params.thermal, plan.speed_hz, plan.duration_s)
-        .map_err(classify)?;
-    let map = judder_sim::hot_spot_map(
-        &run.last_revolution,
-        &params.thermal,
-        args.dtv_um * 1e-6,
-        [exit.inner_k, exit.outer_k],
-    )
-    .map_err(classify)?;
-    let max = |v: &[f64]| v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let growth = &analysis.growth;
-    let spectrum = &analysis.spectrum;
-    let root = &linear.root;
-    let json = SimulationDoc {
-        schema_version: SIMULATION_SCHEMA_VERSION,
-        params: judder_io::ParamsDocument::full(params).with_vehicle(args.params.document()?.vehicle()),
-        speed_hz: plan.speed_hz,
-        duration_s: plan.duration_s,
-        steps_per_rev: plan.steps_per_rev,
-        step_s: plan.step_s,
-        steps: plan.steps,
-        steps_per_mode_period: plan.steps_per_mode_period,
-        alpha: config.rates.alpha,
-        beta: config.rates.beta,
-        initial_x1_m: config.initial.x[0],
-        growth_per_s: growth.growth_per_s,
-        growth_fit: GrowthFitDoc {
-            method: "least-squares slope of ln|x1| at its extrema (parabolic refinement)".into(),
-            start_s: growth.start_s,
-            end_s: growth.end_s,
-            extrema: growth.extrema,
-            rms_residual: growth.rms_residual,
-            intercept_ln_m: growth.intercept_ln_m,
-        },
-        peak_frequency_hz: spectrum.peak_frequency_hz,
-        spectrum: SpectrumDoc {
-            window: "hann, zero-padded to a power of two >= 8x, log-parabolic peak interpolation".into(),
-            start_s: spectrum.start_s,
-            end_s: spectrum.end_s,
-            frequency_step_hz: spectrum.frequency_step_hz,
-            peak_amplitude_m: spectrum.peak_amplitude,
-        },
-        hot_spots: analysis.profile.hot_spots,
-        hot_spots_outer: analysis.profile.hot_spots_outer,
-        u_phase_deg: analysis.profile.u_phase_deg,
-        u_amplitude_ratio: analysis.profile.u_amplitude_ratio,
-        linear: LinearDoc {
-            growth_per_s: root.growth_per_s,
-            frequency_hz: root.frequency_hz,
-            hot_spots: linear.hot_spots,
-            sigma: root.s.re,
-            im: root.s.im,
-            branch: root.branch.name().into(),
-            u_phase_deg: root.mode.u_phase_deg(),
-            certified: linear.certified,
-            hot_spot_range: [linear.range.0, linear.range.1],
-        },
-        agreement: AgreementDoc {
-            growth_relative_difference: growth.growth_per_s / root.growth_per_s - 1.0,
-            frequency_difference_hz: spectrum.peak_frequency_hz - root.frequency_hz,
-        },
-        max_surface_temp_k: map.max_k,
-        hot_spot_map: HotSpotMapDoc {
-            note: MAP_NOTE.into(),
-            dtv_um: map.dtv_m * 1e6,
-            scale: map.scale,
-            pad_exit_s: exit.time_s,
-            face_temperature_inner_k: exit.inner_k,
-            face_temperature_outer_k: exit.outer_k,
-            face_expansion_pp_inner_um: map.face_expansion_pp_m[0] * 1e6,
-            face_expansion_pp_outer_um: map.face_expansion_pp_m[1] * 1e6,
-            max_inner_k: max(&map.inner_k),
-            max_outer_k: max(&map.outer_k),
-        },
-    };
-    Ok(Outcome { run, analysis, map, json })
+    Ok(outcome)
 }
 
-fn write_files(dir: &Path, outcome: &Outcome) -> Result<(), Failure> {
+fn write_files(dir: &Path, outcome: &SimOutcome) -> Result<(), Failure> {
     let _lock = super::lock(dir, "judder simulate")?;
     let runtime = |e: judder_results::ResultsError| Failure::Runtime(e.into());
     let mut writer = RunWriter::begin(dir, SIMULATION_RUN).map_err(runtime)?;
@@ -317,7 +184,7 @@ fn write_files(dir: &Path, outcome: &Outcome) -> Result<(), Failure> {
         .map_err(runtime)
 }
 
-fn print_summary(outcome: &Outcome, out: Option<&Path>) -> Result<(), Failure> {
+fn print_summary(outcome: &SimOutcome, out: Option<&Path>) -> Result<(), Failure> {
     let j = &outcome.json;
     let l = &j.linear;
     outln!(

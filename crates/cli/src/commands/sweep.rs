@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use judder_sweep::{
-    DEFAULT_MAX_CELLS, Overrides, PAPER_SWEEP, Run, RunOptions, RunReport, RunSource, Shard, Study,
-    StudyReport, SweepDefinition, SweepError, run_shard, run_study, run_sweep,
+    DEFAULT_MAX_CELLS, Overrides, PAPER_SWEEP, RootsFormat, Run, RunOptions, RunReport, RunSource, Shard,
+    Study, StudyReport, SweepDefinition, SweepError, run_shard, run_study, run_sweep,
 };
 
 use super::ParamsArg;
@@ -26,6 +26,7 @@ use crate::output::outln;
 /// speeds and the growth peaks of every (N, series). Writes into the output
 /// directory:
 ///   roots.csv     speed_hz,hot_spots,branch,sigma,im,growth_per_s,frequency_hz,certified
+///                 (roots.parquet instead or as well with --format parquet|both)
 ///                 (every root of the σ region; branch anti-phase, in-phase,
 ///                 unlabelled or mechanical)
 ///   bands.json    per N: anti-phase, in-phase and rightmost (the verdict):
@@ -94,10 +95,36 @@ pub struct Args {
     /// Draw every chart into DIR/charts/ when done (as `judder plot DIR`).
     #[arg(long)]
     plot: bool,
+    /// Which roots files to write: roots.csv, roots.parquet (the same columns
+    /// and values, zstd-compressed, one row group per unit of 64 speeds) or
+    /// both. Every reader takes either.
+    #[arg(long, value_enum, value_name = "FORMAT", default_value_t = FormatArg::Csv)]
+    format: FormatArg,
     /// Also write sensitivities.json: for every band edge and growth peak, its derivatives with
     /// respect to every mechanical parameter, α and β (as the sweep file's "sensitivity": true).
     #[arg(long)]
     sensitivity: bool,
+}
+
+/// `--format`: the roots files of a sweep.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum FormatArg {
+    /// roots.csv.
+    Csv,
+    /// roots.parquet.
+    Parquet,
+    /// roots.csv and roots.parquet.
+    Both,
+}
+
+impl From<FormatArg> for RootsFormat {
+    fn from(format: FormatArg) -> Self {
+        match format {
+            FormatArg::Csv => RootsFormat::Csv,
+            FormatArg::Parquet => RootsFormat::Parquet,
+            FormatArg::Both => RootsFormat::Both,
+        }
+    }
 }
 
 pub fn run(args: &Args) -> Result<(), Failure> {
@@ -133,6 +160,8 @@ pub fn run(args: &Args) -> Result<(), Failure> {
             threads,
             max_cells: args.max_cells,
             force: args.force,
+            cancel: judder_sweep::Cancel::new(),
+            roots: args.format.into(),
         };
         return shard_run(args, &source, shard, &options);
     }
@@ -149,6 +178,8 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         threads,
         max_cells: args.max_cells,
         force: args.force,
+        cancel: judder_sweep::Cancel::new(),
+        roots: args.format.into(),
     };
     match run {
         Run::Sweep(def) => sweep(args, &def, &options),
@@ -214,7 +245,8 @@ fn sweep(args: &Args, def: &SweepDefinition, options: &RunOptions) -> Result<(),
 /// The counts, the files written and the bands table of a finished sweep.
 pub fn print_sweep_files(out_dir: &Path, report: &RunReport) -> Result<(), Failure> {
     print_counts(&report.summary.counts)?;
-    outln!("wrote {}/{{roots.csv,bands.json,summary.json}}\n", out_dir.display())?;
+    let roots = judder_results::roots_file(out_dir).unwrap_or(judder_results::ROOTS_CSV);
+    outln!("wrote {}/{{{roots},bands.json,summary.json}}\n", out_dir.display())?;
     let view = View::of(out_dir, &report.summary, &report.bands, Some(10), UnitsArg::Hz, None)?;
     print_bands(&report.bands, &view)
 }
@@ -353,16 +385,5 @@ pub fn print_study_files(out_dir: &Path, report: &StudyReport) -> Result<(), Fai
 /// A sweep error as the CLI reports it: bad input (exit 2) with the flag
 /// that changes the outcome, or a failure while running (exit 1).
 pub fn sweep_failure(error: SweepError) -> Failure {
-    let hint = match &error {
-        SweepError::TooManyCells { .. } => Some("narrow the grid, raise --max-cells, or pass --force"),
-        SweepError::Interrupted { .. } => Some("pass --resume to continue it or --restart to discard them"),
-        _ => None,
-    };
-    let runtime = matches!(&error, SweepError::Io(judder_io::IoError::Write { .. }) | SweepError::Threads(_))
-        || matches!(&error, SweepError::Results(e) if !e.is_input());
-    let error = match hint {
-        Some(hint) => anyhow::anyhow!("{error}; {hint}"),
-        None => anyhow::Error::from(error),
-    };
-    if runtime { Failure::Runtime(error) } else { Failure::Input(error) }
+    judder_api::sweep_error(error).into()
 }

@@ -1,19 +1,16 @@
 //! `judder thermal`: the disc temperature model of Section 2 at one speed.
 
-use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
-use judder_io::ParamsDocument;
 use judder_results::{
-    REVOLUTIONS_CSV, RevolutionRow, RunWriter, THERMAL_CSV, THERMAL_JSON, THERMAL_RUN,
-    THERMAL_SCHEMA_VERSION, ThermalDoc, ThermalFinalDoc, ThermalRow,
+    REVOLUTIONS_CSV, RevolutionRow, RunWriter, THERMAL_CSV, THERMAL_JSON, THERMAL_RUN, ThermalDoc, ThermalRow,
 };
-use judder_thermal::{ThermalHistory, ThermalRun, simulate};
+use judder_thermal::{ThermalHistory, ThermalRun};
 
 use judder_results::format::engineering;
 
 use super::{ParamsArg, print_json};
-use crate::failure::{Failure, InputContext};
+use crate::failure::Failure;
 use crate::output::outln;
 
 /// Disc temperature, thickness and the thermal rates α, β at one speed
@@ -63,40 +60,17 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<(), Failure> {
-    args.params.without_rates("thermal")?;
-    let params = args.params.load()?;
-    let run = match (args.speed_hz, args.omega) {
-        (Some(f), _) => ThermalRun::at_speed_hz(f, args.duration).input()?,
-        (None, Some(omega)) => ThermalRun::new(omega, args.duration),
-        (None, None) => unreachable!("clap requires --speed-hz or --omega"),
+    let request = judder_api::ThermalRequest {
+        speed_hz: args.speed_hz,
+        omega_rad_s: args.omega,
+        duration_s: args.duration,
+        refine: args.refine,
+        steps_per_rev: args.steps_per_rev,
     };
-    let run = ThermalRun { refine: args.refine, steps_per_rev: args.steps_per_rev, ..run };
-    let history = simulate(&params.thermal, &run).input()?;
+    let (history, doc) = judder_api::thermal(&args.params.input(), &request)?;
     let rates = history.last_rates();
     let last = *history.final_sample();
-    let speed_hz = args.speed_hz.unwrap_or(history.omega_rad_s / (2.0 * PI));
-    let doc = ThermalDoc {
-        schema_version: THERMAL_SCHEMA_VERSION,
-        params: ParamsDocument::full(&params).with_vehicle(args.params.document()?.vehicle()),
-        omega_rad_s: history.omega_rad_s,
-        speed_hz,
-        duration_s: last.t_s,
-        q_in_w_m2: history.q_in_w_m2,
-        h_w_m2k: history.h_w_m2k,
-        loss_ratio: history.loss_ratio,
-        dt_s: history.dt_s,
-        dt_max_s: history.dt_max_s,
-        steps_per_rev: history.steps_per_rev,
-        alpha: rates.as_ref().ok().map(|r| r.alpha),
-        beta: rates.as_ref().ok().map(|r| r.beta),
-        last: ThermalFinalDoc {
-            surface_inner_k: last.surface_inner_k,
-            surface_outer_k: last.surface_outer_k,
-            mean_k: last.mean_k,
-            thickness_m: last.thickness_m,
-        },
-        energy_error: history.energy_error,
-    };
+    let speed_hz = doc.speed_hz;
     if let Some(dir) = &args.out {
         write_files(dir, &history, &doc)?;
     }
