@@ -10,9 +10,11 @@
 #
 # The wheel and the CLI are built with the same cargo profile (default: dev,
 # which the workspace builds at opt-level 2, as `cargo test` does), so the
-# comparison is of one build. On 2 cores: about 4 min for the first wheel
-# build (maturin builds the library crates again, for the extension module),
-# the pip install about 40 s, the tests about 10 s.
+# comparison is of one build. Measured on 2 cores, 3 min 48 s in all: the pip
+# install ~40 s, the CLI 3 min when .ci/run's earlier `cargo build -p judder`
+# is not there to reuse, the wheel 30 s after that (4–8 min from nothing:
+# maturin builds the library crates for the module's own feature set), the
+# 30 tests 5 s.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 

@@ -47,16 +47,17 @@ ranked = verdict.sort_values("peak_growth_per_s", ascending=False)
 print("Most dangerous bands (rightmost root of each strip, peak growth rate in 1/s):")
 print(ranked[[param, "hot_spots", "peak_speed_hz", "peak_growth_per_s", "unstable_fraction"]].head(10).to_string(index=False))
 
+# The eight hot-spot numbers with the highest peak over the study.
+top = verdict.groupby("hot_spots")["peak_growth_per_s"].max().nlargest(8).index
 fig, ax = plt.subplots(figsize=(7, 4.5))
-for n, group in verdict.groupby("hot_spots"):
-    if group["peak_growth_per_s"].max() > 0:
-        group = group.sort_values(param)
-        ax.plot(group[param], group["peak_growth_per_s"], marker="o", label=f"N = {n}")
+for n, group in verdict[verdict["hot_spots"].isin(top)].groupby("hot_spots"):
+    group = group.sort_values(param)
+    ax.plot(group[param], group["peak_growth_per_s"], marker="o", label=f"N = {n}")
 ax.axhline(0, color="black", linewidth=0.8)
 ax.set_xscale("log")
 ax.set_xlabel(f"{param} = mechanical.ko (N/m)")
 ax.set_ylabel("peak growth rate σω (1/s)")
-ax.set_title("Hot judder: peak growth of each unstable hot-spot number vs pad stiffness")
+ax.set_title("Hot judder: peak growth vs pad stiffness (the 8 worst hot-spot numbers)")
 ax.legend(fontsize="small", ncol=2)
 fig.tight_layout()
 png = out / "peak-growth.png"
