@@ -10,6 +10,14 @@
 #
 #   scripts/bench-python.sh            # venv in target/bench-python-venv
 #   ROUNDS=1 scripts/bench-python.sh   # one sweep of each instead of three
+#
+# Measured on 2 cores shared with another build (22 min, most of it the three
+# release builds): roots Rust 43 µs, + to_json 54 µs, judder.roots_document
+# 60 µs (overhead 17 µs over the Rust call, 6 µs over Rust + to_json: the
+# target is not met; the JSON value tree and its conversion are the cost),
+# judder.roots 67 µs; paper sweep CLI 6.9 s, judder.sweep 7.1 s (1.04×), the
+# files identical; roots.parquet 18.4 MB = 32.4 % of roots.csv's 56.6 MB,
+# written in 0.30 s against 0.65 s (0.46×).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -47,9 +55,10 @@ def per_call(stmt, number=20000):
 
 records_us = per_call("judder.roots(41.39, 10)")
 document_us = per_call("judder.roots_document(41.39, 10)")
-print(f"roots (41.39 Hz, N = 10): Rust {rust_us:.2} µs (with to_json {rust_json_us:.2} µs)")
-print(f"  judder.roots_document: {document_us:.2} µs per call, overhead {document_us - rust_us:.2} µs over the Rust call (target ≤ 5)")
-print(f"  judder.roots (records, complex modes): {records_us:.2} µs per call, overhead {records_us - rust_us:.2} µs")
+print(f"roots (41.39 Hz, N = 10): Rust {rust_us:.2f} µs per call, with to_json {rust_json_us:.2f} µs")
+print(f"  judder.roots_document: {document_us:.2f} µs per call: overhead {document_us - rust_us:.2f} µs over the Rust call "
+      f"(target ≤ 5), {document_us - rust_json_us:.2f} µs over the Rust call + to_json")
+print(f"  judder.roots (records, complex modes): {records_us:.2f} µs per call: overhead {records_us - rust_us:.2f} µs")
 
 def best(f):
     times = []
@@ -61,7 +70,7 @@ def best(f):
 
 cli = best(lambda: subprocess.run(["target/release/judder", "sweep", "--out", f"{work}/cli", "--quiet", "--restart"], check=True))
 py = best(lambda: judder.sweep(None, out=f"{work}/py", restart=True))
-print(f"paper sweep (270 030 cells), best of {rounds}: CLI {cli:.2} s, judder.sweep {py:.2} s: ratio {py / cli:.3} (target ≤ 1.05)")
+print(f"paper sweep (270 030 cells), best of {rounds}: CLI {cli:.2f} s, judder.sweep {py:.2f} s: ratio {py / cli:.3f} (target ≤ 1.05)")
 for name in ["roots.csv", "bands.json"]:
     same = open(f"{work}/cli/{name}", "rb").read() == open(f"{work}/py/{name}", "rb").read()
     print(f"  {name} identical: {same}")
