@@ -23,6 +23,7 @@ use judder_results::{
 };
 use judder_sweep::{Cancel, Overrides, PAPER_SWEEP, Run, RunOptions, RunSource};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::intern;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyBytes, PyComplex, PyDict, PyFloat, PyList, PyString};
 
@@ -194,38 +195,44 @@ fn roots<'py>(
     }
     let strip = &outcome.strip;
     let certificate = PyDict::new(py);
-    certificate.set_item("certified", strip.certified())?;
-    certificate.set_item("count", strip.count)?;
-    certificate.set_item("status", strip.certificate.status())?;
-    certificate.set_item("reason", strip.certificate.reason())?;
+    certificate.set_item(intern!(py, "certified"), strip.certified())?;
+    certificate.set_item(intern!(py, "count"), strip.count)?;
+    certificate.set_item(intern!(py, "status"), strip.certificate.status())?;
+    certificate.set_item(intern!(py, "reason"), strip.certificate.reason())?;
     let json = outcome.sensitivity.is_some().then(|| outcome.to_json());
     let records = PyList::empty(py);
     for (i, root) in strip.roots.iter().enumerate() {
         let record = PyDict::new(py);
-        record.set_item("sigma", root.s.re)?;
-        record.set_item("im", root.s.im)?;
-        record.set_item("growth_per_s", root.growth_per_s)?;
-        record.set_item("frequency_hz", root.frequency_hz)?;
-        record.set_item("branch", root.branch.name())?;
+        record.set_item(intern!(py, "sigma"), root.s.re)?;
+        record.set_item(intern!(py, "im"), root.s.im)?;
+        record.set_item(intern!(py, "growth_per_s"), root.growth_per_s)?;
+        record.set_item(intern!(py, "frequency_hz"), root.frequency_hz)?;
+        record.set_item(intern!(py, "branch"), root.branch.name())?;
         let m = &root.mode;
-        let phasors = [("x1", m.x1), ("x2", m.x2), ("x3", m.x3), ("u_i", m.u_i), ("u_o", m.u_o)];
+        let phasors = [
+            (intern!(py, "x1"), m.x1),
+            (intern!(py, "x2"), m.x2),
+            (intern!(py, "x3"), m.x3),
+            (intern!(py, "u_i"), m.u_i),
+            (intern!(py, "u_o"), m.u_o),
+        ];
         let mode = PyDict::new(py);
         let table = PyDict::new(py);
         for (name, phasor) in phasors {
             mode.set_item(name, phasor_complex(py, phasor))?;
             let entry = PyDict::new(py);
-            entry.set_item("amplitude", phasor.amplitude)?;
-            entry.set_item("phase_deg", phasor.phase_deg)?;
+            entry.set_item(intern!(py, "amplitude"), phasor.amplitude)?;
+            entry.set_item(intern!(py, "phase_deg"), phasor.phase_deg)?;
             table.set_item(name, entry)?;
         }
-        record.set_item("mode", mode)?;
-        record.set_item("phasors", table)?;
+        record.set_item(intern!(py, "mode"), mode)?;
+        record.set_item(intern!(py, "phasors"), table)?;
         if let Some(json) = &json {
             for key in ["condition", "ill_conditioned", "sensitivity"] {
                 record.set_item(key, to_py(py, &json["roots"][i][key])?)?;
             }
         }
-        record.set_item("certificate", certificate.copy()?)?;
+        record.set_item(intern!(py, "certificate"), certificate.copy()?)?;
         records.append(record)?;
     }
     Ok(records.into_any())
