@@ -103,10 +103,12 @@ def test_an_exception_in_the_progress_callback_stops_the_sweep(tmp_path):
         judder.sweep(SMALL_SWEEP, out=tmp_path / "py", progress=progress)
 
 
-#: Big enough to take a few seconds on two cores.
+#: Big enough to take a few seconds on two cores (the paper grid: about 2 s
+#: in a release build, more in the tests' dev build), so that the SIGINT
+#: sent after 0.5 s lands while units are being computed.
 SLOW_SWEEP = {
     "name": "slow",
-    "speed_hz": {"from": 10.0, "to": 100.0, "step": 0.05},
+    "speed_hz": {"from": 10.0, "to": 100.0, "step": 0.01},
     "hot_spots": {"from": 1, "to": 30},
 }
 
