@@ -92,14 +92,8 @@ fuzz_target!(|data: &[u8]| {
     assert!(!def.name().is_empty() && !def.name().contains('/'));
     assert_eq!(def.cells(), n as u64 * hot.len() as u64);
 
-    let options = RunOptions {
-        out_dir: base.join("out"),
-        resume: false,
-        restart: false,
-        threads: 1,
-        max_cells: DEFAULT_MAX_CELLS,
-        force: false,
-    };
+    let options =
+        RunOptions { threads: 1, max_cells: DEFAULT_MAX_CELLS, ..RunOptions::in_dir(base.join("out")) };
     let sized = check_size(&def, &options);
     assert_eq!(sized.is_ok(), def.cells() <= DEFAULT_MAX_CELLS);
     let plan = Plan::single(def);
