@@ -30,10 +30,10 @@ fn evaluation(c: &mut Criterion) {
     });
     // The 21 nodes of one quadrature segment on the right edge of strip
     // N = 10 (σ = 0.5), together: the time divided by 21 is per point.
-    let segment: Vec<Complex64> = (0..21).map(|k| Complex64::new(0.5, 9.5 + f64::from(k) / 20.0)).collect();
-    let mut values = vec![Complex64::default(); segment.len()];
+    let (mid, half) = (Complex64::new(0.5, 10.0), Complex64::new(0.0, 0.5));
+    let mut values = [Complex64::default(); 21];
     c.bench_function("log_derivatives, one 21-node segment (closed form)", |b| {
-        b.iter(|| matrix.log_derivatives(black_box(&segment), &mut values))
+        b.iter(|| matrix.segment_log_derivatives(black_box(mid), black_box(half), &mut values))
     });
     c.bench_function("log_derivative (faer LU)", |b| b.iter(|| matrix.log_derivative_faer(black_box(s))));
     c.bench_function("null_vector", |b| b.iter(|| matrix.null_vector(black_box(s))));

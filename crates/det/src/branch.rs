@@ -45,7 +45,8 @@ impl ComplexMode {
     /// The mode of A(s) at the root `s`.
     pub fn at(matrix: &CharacteristicMatrix, s: Complex64) -> Self {
         let (x, residual) = matrix.null_vector(s);
-        let largest = x.iter().copied().max_by(|a, b| a.norm().total_cmp(&b.norm())).unwrap_or_default();
+        let largest =
+            x.iter().copied().max_by(|a, b| a.norm_sqr().total_cmp(&b.norm_sqr())).unwrap_or_default();
         let reference = if x[0].norm() > 1e-12 * largest.norm() { x[0] } else { largest };
         let n = x.map(|z| Phasor::of(z / reference));
         Self { x1: n[0], x2: n[1], x3: n[2], u_i: n[3], u_o: n[4], residual }

@@ -249,7 +249,33 @@ const QK31: KronrodRule = KronrodRule { xgk: &XGK31, wgk: &WGK31, wg: &WG31 };
 const RULE: KronrodRule = QK21;
 
 /// Nodes of [`RULE`] per segment.
-const NODES: usize = 21;
+pub const SEGMENT_NODES: usize = 21;
+const NODES: usize = SEGMENT_NODES;
+
+/// The non-zero abscissae of [`RULE`] on [−1, 1] (non-negative half,
+/// descending).
+pub(crate) const SEGMENT_ABSCISSAE: [f64; (NODES - 1) / 2] = {
+    let mut x = [0.0; (NODES - 1) / 2];
+    let mut j = 0;
+    while j < x.len() {
+        x[j] = RULE.xgk[j];
+        j += 1;
+    }
+    x
+};
+
+/// The quadrature nodes of the segment with midpoint `mid` and half-length
+/// `half` (end minus start, halved): `mid`, then `mid − half·x_j`,
+/// `mid + half·x_j` for each abscissa x_j of the rule, the order in which
+/// [`crate::LogDerivative::segment_log_derivatives`] returns its values.
+pub fn segment_nodes(mid: Complex64, half: Complex64) -> [Complex64; SEGMENT_NODES] {
+    let mut z = [mid; NODES];
+    for (j, x) in SEGMENT_ABSCISSAE.iter().enumerate() {
+        z[1 + 2 * j] = mid - half * x;
+        z[2 + 2 * j] = mid + half * x;
+    }
+    z
+}
 
 /// Kronrod and Gauss weights of the nodes of a segment, in the order of
 /// [`SegmentSamples::values`].
@@ -270,6 +296,8 @@ const NODE_WEIGHTS: [(f64, f64); NODES] = {
 struct SegmentSamples {
     a: Complex64,
     b: Complex64,
+    /// Bisections of the edge that gave this segment (0: the whole edge).
+    depth: u32,
     values: [Complex64; NODES],
 }
 
@@ -282,19 +310,12 @@ impl SegmentSamples {
             values[1 + 2 * j] = -self.values[2 + 2 * j];
             values[2 + 2 * j] = -self.values[1 + 2 * j];
         }
-        Self { a: self.b, b: self.a, values }
+        Self { a: self.b, b: self.a, depth: self.depth, values }
     }
 
     /// The node points, in the order of `values`.
     fn nodes(&self) -> [Complex64; NODES] {
-        let mid = 0.5 * (self.a + self.b);
-        let half = 0.5 * (self.b - self.a);
-        let mut z = [mid; NODES];
-        for j in 0..(NODES - 1) / 2 {
-            z[1 + 2 * j] = mid - half * RULE.xgk[j];
-            z[2 + 2 * j] = mid + half * RULE.xgk[j];
-        }
-        z
+        segment_nodes(0.5 * (self.a + self.b), 0.5 * (self.b - self.a))
     }
 
     /// Kronrod and Gauss weights of node `i`.
@@ -365,15 +386,83 @@ pub struct EdgeQuadrature {
     /// Last end point.
     pub end: Complex64,
     segments: Vec<SegmentSamples>,
+    /// Whether a segment of the first division had to be bisected.
+    bisected: bool,
+    /// [`EdgeLayout::clean`] of the first division.
+    clean: u32,
+}
+
+/// How the quadrature of an edge divided it: the bisection depth of each
+/// accepted segment, in order along the edge (the leaves of the bisection
+/// tree, which they determine). The layout of a strip's edge at one speed
+/// is a good first division of the same edge at the next speed: it skips
+/// the segments that would be tried and rejected on the way down.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct EdgeLayout {
+    depths: Vec<u32>,
+    /// Quadratures in a row that took this division without bisecting.
+    clean: u32,
+}
+
+/// Quadratures in a row that take a division without bisecting it before
+/// the next layout tries one level coarser ([`EdgeQuadrature::layout`]).
+const COARSEN_AFTER: u32 = 2;
+
+impl EdgeLayout {
+    /// The segments (start, end, depth) of this division of a → b, in
+    /// order, with the end points of the same bisections the adaptive
+    /// quadrature makes; the whole edge when the layout is empty or does
+    /// not describe a division.
+    fn segments(&self, a: Complex64, b: Complex64) -> Vec<(Complex64, Complex64, u32)> {
+        let whole = vec![(a, b, 0)];
+        let mut segments = Vec::with_capacity(self.depths.len());
+        let mut leaves = self.depths.iter().peekable();
+        // Depth-first, first half first: leaves come out in order.
+        let mut stack = vec![(a, b, 0u32)];
+        while let Some((sa, sb, depth)) = stack.pop() {
+            match leaves.peek() {
+                Some(&&leaf) if leaf == depth => {
+                    segments.push((sa, sb, depth));
+                    leaves.next();
+                }
+                Some(&&leaf) if leaf > depth => {
+                    let mid = 0.5 * (sa + sb);
+                    stack.push((mid, sb, depth + 1));
+                    stack.push((sa, mid, depth + 1));
+                }
+                _ => return whole,
+            }
+        }
+        if leaves.next().is_some() || segments.is_empty() { whole } else { segments }
+    }
 }
 
 impl EdgeQuadrature {
+    /// The first division to try for this edge at a neighbouring operating
+    /// point: the division this quadrature ended with when it had to bisect
+    /// segments of its first division; else the same, or, after
+    /// [`COARSEN_AFTER`] quadratures in a row without a bisection, one
+    /// level coarser (the deepest pairs of sibling segments merged), so that
+    /// a division needed near one speed is given up again further on.
+    pub fn layout(&self) -> EdgeLayout {
+        let depths: Vec<u32> = self.segments.iter().map(|s| s.depth).collect();
+        if self.bisected {
+            return EdgeLayout { depths, clean: 0 };
+        }
+        if self.clean + 1 < COARSEN_AFTER {
+            return EdgeLayout { depths, clean: self.clean + 1 };
+        }
+        EdgeLayout { depths: coarsened(&depths), clean: 0 }
+    }
+
     /// The same quadrature for the edge traversed end → start.
     fn reversed(&self) -> Self {
         Self {
             start: self.end,
             end: self.start,
             segments: self.segments.iter().rev().map(SegmentSamples::reversed).collect(),
+            bisected: self.bisected,
+            clean: self.clean,
         }
     }
 }
@@ -386,20 +475,62 @@ pub fn integrate<F: LogDerivative + ?Sized>(
     options: &ContourOptions,
     evaluations: &mut usize,
 ) -> Result<ContourIntegrals, ContourFailure> {
-    integrate_sharing(f, contour, options, evaluations, &[]).map(|(ints, _)| ints)
+    integrate_sharing(f, contour, options, evaluations, ContourReuse::default()).map(|(ints, _)| ints)
 }
 
-/// As [`integrate`], reusing the quadrature of any edge in `shared` that is
-/// one of this contour's edges traversed the other way (the neighbouring
-/// strip's top edge is this strip's bottom edge), provided every reused
-/// segment meets this contour's error budget. Also returns the quadratures
-/// of the four edges, in [`Edge::ALL`] order.
+/// `depths` (the leaves of a bisection tree, in order) with the deepest
+/// pairs of sibling leaves merged into their parents.
+fn coarsened(depths: &[u32]) -> Vec<u32> {
+    let Some(&deepest) = depths.iter().max() else { return Vec::new() };
+    if deepest == 0 {
+        return depths.to_vec();
+    }
+    // Two leaves at the deepest level that follow each other are siblings
+    // when the first starts at an even position of that level.
+    let mut out = Vec::with_capacity(depths.len());
+    let mut position: u64 = 0; // in units of the deepest level's segments
+    let mut i = 0;
+    while i < depths.len() {
+        let d = depths[i];
+        let width = 1u64 << (deepest - d);
+        if d == deepest && position.is_multiple_of(2) && depths.get(i + 1) == Some(&deepest) {
+            out.push(deepest - 1);
+            position += 2;
+            i += 2;
+        } else {
+            out.push(d);
+            position += width;
+            i += 1;
+        }
+    }
+    out
+}
+
+/// What the quadrature of a rectangle can take from earlier ones.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct ContourReuse<'a> {
+    /// Quadratures of edges this contour shares with a neighbour, which
+    /// traversed them the other way (the neighbouring strip's top edge is
+    /// this strip's bottom edge).
+    pub shared: &'a [EdgeQuadrature],
+    /// First divisions of the four edges, in [`Edge::ALL`] order (for
+    /// instance those of the same strip at the previous speed); empty for
+    /// none. Every segment is still accepted only within its error budget
+    /// and bisected further when it is not.
+    pub layouts: &'a [EdgeLayout],
+}
+
+/// As [`integrate`], reusing the quadrature of any edge in `reuse.shared`
+/// that is one of this contour's edges traversed the other way, provided
+/// every reused segment meets this contour's error budget, and starting the
+/// other edges from `reuse.layouts`. Also returns the quadratures of the
+/// four edges, in [`Edge::ALL`] order.
 pub fn integrate_sharing<F: LogDerivative + ?Sized>(
     f: &F,
     contour: &Region,
     options: &ContourOptions,
     evaluations: &mut usize,
-    shared: &[EdgeQuadrature],
+    reuse: ContourReuse<'_>,
 ) -> Result<(ContourIntegrals, Vec<EdgeQuadrature>), ContourFailure> {
     let center = contour.center();
     let scale = 0.5 * contour.width().max(contour.height());
@@ -415,14 +546,23 @@ pub fn integrate_sharing<F: LogDerivative + ?Sized>(
     let mut edges = Vec::with_capacity(4);
     for (k, edge) in Edge::ALL.into_iter().enumerate() {
         let (a, b) = (corners[k], corners[(k + 1) % 4]);
-        let reused = shared.iter().find(|e| e.start == b && e.end == a).and_then(|e| {
+        let reused = reuse.shared.iter().find(|e| e.start == b && e.end == a).and_then(|e| {
             let q = e.reversed();
             let sums: Option<Vec<_>> = q.segments.iter().map(&accept).collect();
             sums.map(|sums| (q, sums))
         });
         let (quadrature, sums) = match reused {
             Some(pair) => pair,
-            None => integrate_edge(f, a, b, edge, bound, options, &accept, evaluations)?,
+            None => {
+                let (first, clean) = reuse
+                    .layouts
+                    .get(k)
+                    .map_or_else(|| (vec![(a, b, 0)], 0), |layout| (layout.segments(a, b), layout.clean));
+                let (mut quadrature, sums) =
+                    integrate_edge(f, first, edge, bound, options, &accept, evaluations)?;
+                quadrature.clean = clean;
+                (quadrature, sums)
+            }
         };
         for (moments, e) in sums {
             for (t, m) in leading.iter_mut().zip(moments) {
@@ -455,25 +595,27 @@ pub fn integrate_sharing<F: LogDerivative + ?Sized>(
 /// Leading moments and error estimate of an accepted segment.
 type SegmentSums = ([Complex64; ERROR_MOMENTS], f64);
 
-/// Adaptive quadrature of one edge a → b: bisect until `accept` takes every
-/// segment (it meets its share of the tolerance).
-#[allow(clippy::too_many_arguments)]
+/// Adaptive quadrature of one edge, starting from the division `first`
+/// (segments (start, end, depth) in order, the whole edge a → b at depth 0
+/// without a layout): bisect until `accept` takes every segment (it meets
+/// its share of the tolerance).
 fn integrate_edge<F: LogDerivative + ?Sized>(
     f: &F,
-    a: Complex64,
-    b: Complex64,
+    first: Vec<(Complex64, Complex64, u32)>,
     edge: Edge,
     bound: f64,
     options: &ContourOptions,
     accept: &impl Fn(&SegmentSamples) -> Option<SegmentSums>,
     evaluations: &mut usize,
 ) -> Result<(EdgeQuadrature, Vec<SegmentSums>), ContourFailure> {
-    let mut segments = Vec::new();
-    let mut sums = Vec::new();
+    let (a, b) = (first[0].0, first[first.len() - 1].1);
+    let mut segments = Vec::with_capacity(first.len());
+    let mut sums = Vec::with_capacity(first.len());
     // Explicit stack of segments (start, end, depth), last pushed first out.
-    let mut stack = vec![(a, b, 0u32)];
+    let mut stack: Vec<_> = first.into_iter().rev().collect();
+    let mut bisected = false;
     while let Some((sa, sb, depth)) = stack.pop() {
-        let seg = sample_segment(f, sa, sb, bound, evaluations).map_err(|(at, finite)| {
+        let seg = sample_segment(f, (sa, sb, depth), bound, evaluations).map_err(|(at, finite)| {
             if finite {
                 ContourFailure::NearRoot { edge, at }
             } else {
@@ -484,6 +626,7 @@ fn integrate_edge<F: LogDerivative + ?Sized>(
             segments.push(seg);
             sums.push(sum);
         } else if depth < options.max_depth {
+            bisected = true;
             let mid = 0.5 * (sa + sb);
             // Push the second half first so segments come out in order.
             stack.push((mid, sb, depth + 1));
@@ -492,25 +635,25 @@ fn integrate_edge<F: LogDerivative + ?Sized>(
             return Err(ContourFailure::NearRoot { edge, at: 0.5 * (sa + sb) });
         }
     }
-    Ok((EdgeQuadrature { start: a, end: b, segments }, sums))
+    Ok((EdgeQuadrature { start: a, end: b, segments, bisected, clean: 0 }, sums))
 }
 
-/// f'/f at the nodes of the segment a → b, times (b − a)/(4πi). Err((point,
+/// f'/f at the nodes of the segment a → b (`depth` bisections into its
+/// edge), times (b − a)/(4πi). Err((point,
 /// finite)) when |f'/f| at `point` exceeds `bound` (`finite` true: a root is
 /// near) or is not finite.
 fn sample_segment<F: LogDerivative + ?Sized>(
     f: &F,
-    a: Complex64,
-    b: Complex64,
+    (a, b, depth): (Complex64, Complex64, u32),
     bound: f64,
     evaluations: &mut usize,
 ) -> Result<SegmentSamples, (Complex64, bool)> {
     // dz/(2πi) = half·dx/(2πi).
     let jacobian = 0.5 * (b - a) / Complex64::new(0.0, std::f64::consts::TAU);
     let bound_squared = bound * bound;
-    let mut seg = SegmentSamples { a, b, values: [Complex64::default(); NODES] };
+    let mut seg = SegmentSamples { a, b, depth, values: [Complex64::default(); NODES] };
     let nodes = seg.nodes();
-    f.log_derivatives(&nodes, &mut seg.values);
+    f.segment_log_derivatives(0.5 * (a + b), 0.5 * (b - a), &mut seg.values);
     *evaluations += NODES;
     for (value, z) in seg.values.iter_mut().zip(nodes) {
         let l = *value;
@@ -575,6 +718,70 @@ mod tests {
             assert!((ints.moments[k] - want).norm() < 1e-8, "k = {k}");
         }
         assert!(n >= 4 * 21);
+    }
+
+    #[test]
+    fn coarsening_merges_the_deepest_siblings() {
+        assert_eq!(coarsened(&[0]), vec![0]);
+        assert_eq!(coarsened(&[1, 1]), vec![0]);
+        assert_eq!(coarsened(&[1, 2, 2]), vec![1, 1]);
+        assert_eq!(coarsened(&[2, 2, 1]), vec![1, 1]);
+        assert_eq!(coarsened(&[2, 2, 2, 2]), vec![1, 1]);
+        assert_eq!(coarsened(&[1, 3, 3, 2]), vec![1, 2, 2]);
+        assert_eq!(coarsened(&[2, 3, 3, 1]), vec![2, 2, 1]);
+    }
+
+    /// A layout gives back the segments, end points to the bit, of the
+    /// quadrature it came from; one that is not a division of the edge
+    /// falls back to the whole edge.
+    #[test]
+    fn layouts_rebuild_the_bisected_segments() {
+        let (a, b) = (Complex64::new(0.5, -0.5), Complex64::new(0.5, 0.5));
+        let first = vec![(a, b, 0)];
+        let mut n = 0;
+        // A root just right of the edge forces bisections near its middle.
+        let f = Poly(vec![Complex64::new(0.52, 0.1)]);
+        let accept = |seg: &SegmentSamples| {
+            let (moments, e) = seg.leading_moments(Complex64::default(), 0.5);
+            (e <= 1e-9 * (seg.b - seg.a).norm()).then_some((moments, e))
+        };
+        let (quadrature, _) =
+            integrate_edge(&f, first, Edge::Right, 1e6, &ContourOptions::default(), &accept, &mut n).unwrap();
+        assert!(quadrature.bisected && quadrature.segments.len() > 2);
+        let layout = quadrature.layout();
+        let rebuilt = layout.segments(a, b);
+        let want: Vec<_> = quadrature.segments.iter().map(|s| (s.a, s.b, s.depth)).collect();
+        assert_eq!(rebuilt, want);
+        // Taking it again needs no bisection and evaluates only its segments.
+        let mut again = 0;
+        let (second, _) =
+            integrate_edge(&f, rebuilt, Edge::Right, 1e6, &ContourOptions::default(), &accept, &mut again)
+                .unwrap();
+        assert!(!second.bisected);
+        assert_eq!(again, NODES * want.len());
+        for bad in [vec![1], vec![1, 1, 1], vec![2, 1]] {
+            assert_eq!(EdgeLayout { depths: bad, clean: 0 }.segments(a, b), vec![(a, b, 0)]);
+        }
+    }
+
+    /// Counts and moments from a contour started on a finer division than
+    /// it needs agree with the adaptive ones.
+    #[test]
+    fn integrals_from_a_layout_agree() {
+        let f = Poly(vec![Complex64::new(0.1, 0.2), Complex64::new(-0.3, -0.1)]);
+        let region = Region::new(-0.5, 0.5, -0.5, 0.5).unwrap();
+        let options = ContourOptions::default();
+        let (mut plain_n, mut layout_n) = (0, 0);
+        let plain = integrate(&f, &region, &options, &mut plain_n).unwrap();
+        let fine = EdgeLayout { depths: vec![2; 4], clean: 0 };
+        let layouts = [fine.clone(), fine.clone(), fine.clone(), fine];
+        let reuse = ContourReuse { shared: &[], layouts: &layouts };
+        let (from_layout, _) = integrate_sharing(&f, &region, &options, &mut layout_n, reuse).unwrap();
+        assert_eq!(plain.count, from_layout.count);
+        assert_eq!(layout_n, 16 * NODES);
+        for k in 0..=2 {
+            assert!((plain.moments[k] - from_layout.moments[k]).norm() < 1e-9, "moment {k}");
+        }
     }
 
     #[test]

@@ -82,6 +82,11 @@ pub struct StripSolution {
     pub roots: Vec<StripRoot>,
     /// Work done.
     pub stats: SolveStats,
+    /// How the quadrature divided the four edges of the strip's contour,
+    /// in [`Edge::ALL`] order: the first division to try for the same
+    /// strip at a neighbouring speed ([`StripSolver::solve_from`]). Empty
+    /// when the contour had to be moved.
+    pub layouts: Vec<contour::EdgeLayout>,
 }
 
 impl StripSolution {
@@ -134,9 +139,26 @@ impl<'a> StripSolver<'a> {
 
     /// All roots of strip `hot_spots`; see [`solve_strip`].
     pub fn solve(&mut self, hot_spots: u32, hints: &[Complex64]) -> Result<StripSolution, DetError> {
+        self.solve_from(hot_spots, hints, &[])
+    }
+
+    /// As [`Self::solve`], the quadrature starting from the division
+    /// `layouts` of the edges ([`StripSolution::layouts`] of the same strip
+    /// at a neighbouring speed, where the integrand is much the same): that
+    /// skips the segments the adaptive quadrature would try and reject on
+    /// its way down, and every segment is still accepted only within its
+    /// error budget.
+    pub fn solve_from(
+        &mut self,
+        hot_spots: u32,
+        hints: &[Complex64],
+        layouts: &[contour::EdgeLayout],
+    ) -> Result<StripSolution, DetError> {
         let region = Region::strip(hot_spots, self.sigma_range.0, self.sigma_range.1)?;
         let shared: Vec<contour::EdgeQuadrature> = self.last_top.take().into_iter().collect();
-        let (set, mut edges) = find_roots_sharing(self.matrix, &region, hints, self.options, &shared);
+        let reuse = contour::ContourReuse { shared: &shared, layouts };
+        let (set, mut edges) = find_roots_sharing(self.matrix, &region, hints, self.options, reuse);
+        let layouts = edges.iter().map(contour::EdgeQuadrature::layout).collect();
         // Edge::ALL order: bottom, right, top, left.
         self.last_top = (edges.len() == 4).then(|| edges.swap_remove(2));
         let matrix = self.matrix;
@@ -162,6 +184,7 @@ impl<'a> StripSolver<'a> {
             certificate: set.certificate,
             roots,
             stats: set.stats,
+            layouts,
         })
     }
 }

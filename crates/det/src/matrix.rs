@@ -1,17 +1,52 @@
 //! The characteristic matrix A(s) of docs/model.md §5 and its derivative.
 
 use std::f64::consts::TAU;
+use std::sync::LazyLock;
 
 use judder_model::{MechanicalParams, ThermalRates};
 use num_complex::Complex64;
 
 use crate::DetError;
 use crate::closed_form::DetPolynomials;
+use crate::contour::{SEGMENT_ABSCISSAE, SEGMENT_NODES, segment_nodes};
 use crate::lu::{self, Dense};
 
 /// f'/f, infinite (not NaN) at an exact zero of f.
 fn log_ratio(df: Complex64, f: Complex64) -> Complex64 {
     if f == Complex64::default() { Complex64::new(f64::INFINITY, 0.0) } else { df / f }
+}
+
+/// Segment half-lengths 0.5·2^−d, d < [`DYADIC_HALVES`], whose rotations
+/// [`rotations`] keeps: the segments of a strip of height 1 bisected up to
+/// the default maximum depth.
+const DYADIC_HALVES: usize = 8;
+
+/// Rotations e^{2πi·h·x_j} for the abscissae x_j of the quadrature rule
+/// and the dyadic half-lengths h = 0.5·2^−d, computed once.
+static DYADIC_ROTATIONS: LazyLock<[[Complex64; SEGMENT_ABSCISSAE.len()]; DYADIC_HALVES]> =
+    LazyLock::new(|| std::array::from_fn(|d| compute_rotations(dyadic_half(d))));
+
+fn compute_rotations(half: f64) -> [Complex64; SEGMENT_ABSCISSAE.len()] {
+    SEGMENT_ABSCISSAE.map(|x| {
+        let (sin, cos) = (TAU * half * x).sin_cos();
+        Complex64::new(cos, sin)
+    })
+}
+
+/// e^{2πi·half·x_j} for every abscissa x_j of the quadrature rule, `half`
+/// ≥ 0 (dimensionless, a segment's half-length in Im s): from a table for
+/// the dyadic lengths of a strip's bisected edges, else computed; the same
+/// values either way.
+fn rotations(half: f64) -> [Complex64; SEGMENT_ABSCISSAE.len()] {
+    match (0..DYADIC_HALVES).find(|&d| half == dyadic_half(d)) {
+        Some(d) => DYADIC_ROTATIONS[d],
+        None => compute_rotations(half),
+    }
+}
+
+/// 0.5·2^−d, exactly.
+fn dyadic_half(d: usize) -> f64 {
+    0.5 / f64::from(1u32 << d)
 }
 
 /// Number of unknowns (X1, X2, X3, Ui, Uo).
@@ -52,8 +87,22 @@ pub struct CharacteristicMatrix {
     speed_hz: f64,
     /// Angular speed ω = 2πf, rad/s.
     omega: f64,
+    /// ln β.
+    ln_beta: f64,
     /// det A expanded for this operating point.
     polynomials: DetPolynomials,
+}
+
+/// The column scale c = max(1, β|e^{−2πs}|) of the thermal columns at one
+/// Re s (see [`CharacteristicMatrix`]).
+#[derive(Debug, Clone, Copy)]
+struct DelayScale {
+    /// β|e^{−2πs}|/c, at most 1.
+    magnitude: f64,
+    /// 1/c.
+    inv_scale: f64,
+    /// ln c ≥ 0.
+    ln_scale: f64,
 }
 
 /// The dynamic stiffnesses of one evaluation point, N/m.
@@ -79,6 +128,7 @@ impl CharacteristicMatrix {
             rates,
             speed_hz,
             omega,
+            ln_beta: rates.beta.ln(),
             polynomials: DetPolynomials::new(params, rates, omega),
         })
     }
@@ -108,13 +158,22 @@ impl CharacteristicMatrix {
         Stiffnesses { inner: p * m.ci + m.ki, outer: p * m.co + m.ko }
     }
 
-    /// The delay factor βe^{−2πs} divided by the column scale c, and ln c,
-    /// with c = max(1, β|e^{−2πs}|).
-    fn scaled_delay(&self, s: Complex64) -> (Complex64, f64) {
-        let ln_magnitude = self.rates.beta.ln() - TAU * s.re;
-        let ln_scale = ln_magnitude.max(0.0);
-        let phase = -TAU * s.im;
-        (Complex64::from_polar((ln_magnitude - ln_scale).exp(), phase), ln_scale)
+    /// The column scale c = max(1, β|e^{−2πs}|) for Re s = `sigma`, from
+    /// one exponential.
+    fn delay_scale(&self, sigma: f64) -> DelayScale {
+        let ln_magnitude = self.ln_beta - TAU * sigma;
+        if ln_magnitude > 0.0 {
+            DelayScale { magnitude: 1.0, inv_scale: (-ln_magnitude).exp(), ln_scale: ln_magnitude }
+        } else {
+            DelayScale { magnitude: ln_magnitude.exp(), inv_scale: 1.0, ln_scale: 0.0 }
+        }
+    }
+
+    /// The delay factor βe^{−2πs} divided by the column scale c, and the
+    /// scale.
+    fn scaled_delay(&self, s: Complex64) -> (Complex64, DelayScale) {
+        let scale = self.delay_scale(s.re);
+        (Complex64::from_polar(scale.magnitude, -TAU * s.im), scale)
     }
 
     /// Fills Ã = A C⁻¹ and dÃ/ds = (dA/ds) C⁻¹ with C = diag(1, 1, 1, c, c);
@@ -126,8 +185,7 @@ impl CharacteristicMatrix {
         let p2 = p * p;
         let Stiffnesses { inner: ki, outer: ko } = self.stiffnesses(p);
         let av = self.rates.alpha * m.v;
-        let (e, ln_scale) = self.scaled_delay(s);
-        let inv_scale = (-ln_scale).exp();
+        let (e, DelayScale { inv_scale, ln_scale, .. }) = self.scaled_delay(s);
         let zero = Complex64::new(0.0, 0.0);
 
         // Mechanical block: rows (10)–(12), columns x1..x3.
@@ -182,7 +240,8 @@ impl CharacteristicMatrix {
 
     /// βe^{−2πs}/c and ln c (see [`Self::scaled_matrices`]).
     pub(crate) fn scaled_delay_factor(&self, s: Complex64) -> (Complex64, f64) {
-        self.scaled_delay(s)
+        let (e, scale) = self.scaled_delay(s);
+        (e, scale.ln_scale)
     }
 
     /// A(s) itself, entries in N/m (rows 10–12) and dimensionless (rows 13, 14).
@@ -225,41 +284,53 @@ impl CharacteristicMatrix {
         log_ratio(df, f)
     }
 
-    /// [`Self::log_derivative`] at every point of `points`, into `out` (of
-    /// the same length; the shorter of the two is used). Points on one line
-    /// of constant σ (an edge of a strip's contour) share the magnitude of
-    /// the delay factor, points on one line of constant Im s its phase, so
-    /// a segment of quadrature nodes costs one transcendental per node
-    /// instead of three. Equal to the one-by-one values to round-off.
-    pub fn log_derivatives(&self, points: &[Complex64], out: &mut [Complex64]) {
-        let Some(first) = points.first() else { return };
-        if points.iter().all(|z| z.re == first.re) {
-            let (magnitude, inv_scale) = self.delay_magnitude(first.re);
-            for (value, &s) in out.iter_mut().zip(points) {
-                let e = Complex64::from_polar(magnitude, -TAU * s.im);
-                let (f, df) = self.polynomials.at(s, e, inv_scale);
-                *value = log_ratio(df, f);
+    /// [`Self::log_derivative`] at the nodes [`segment_nodes`]`(mid, half)`
+    /// of one quadrature segment, in their order. The nodes of a segment of
+    /// constant σ (a vertical edge of a strip's contour) share the magnitude
+    /// of the delay factor, and its phase at mid ± half·x_j is the phase at
+    /// the midpoint turned by a rotation e^{±2πi·|half|·x_j} that depends on
+    /// the segment's length only ([`rotations`]); the nodes of a segment of
+    /// constant Im s share the phase. So a segment costs one transcendental
+    /// instead of three per node. Equal to the one-by-one values to
+    /// round-off.
+    pub fn segment_log_derivatives(
+        &self,
+        mid: Complex64,
+        half: Complex64,
+        out: &mut [Complex64; SEGMENT_NODES],
+    ) {
+        let nodes = segment_nodes(mid, half);
+        let mut delay = [Complex64::default(); SEGMENT_NODES];
+        let mut inv_scale = [1.0; SEGMENT_NODES];
+        if half.re == 0.0 {
+            let (centre, DelayScale { inv_scale: u, .. }) = self.scaled_delay(mid);
+            let turns = rotations(half.im.abs());
+            // Im z = mid.im ∓ half.im·x_j: the phase −2π·Im z turns by ±2π·half.im·x_j.
+            let turns = if half.im > 0.0 { turns } else { turns.map(|r| r.conj()) };
+            delay[0] = centre;
+            for (j, turn) in turns.iter().enumerate() {
+                delay[1 + 2 * j] = centre * turn;
+                delay[2 + 2 * j] = centre * turn.conj();
             }
-        } else if points.iter().all(|z| z.im == first.im) {
-            let (sin, cos) = (-TAU * first.im).sin_cos();
-            for (value, &s) in out.iter_mut().zip(points) {
-                let (magnitude, inv_scale) = self.delay_magnitude(s.re);
-                let e = Complex64::new(magnitude * cos, magnitude * sin);
-                let (f, df) = self.polynomials.at(s, e, inv_scale);
-                *value = log_ratio(df, f);
+            inv_scale = [u; SEGMENT_NODES];
+        } else if half.im == 0.0 {
+            let (sin, cos) = (-TAU * mid.im).sin_cos();
+            for ((e, u), z) in delay.iter_mut().zip(&mut inv_scale).zip(&nodes) {
+                let scale = self.delay_scale(z.re);
+                *e = Complex64::new(scale.magnitude * cos, scale.magnitude * sin);
+                *u = scale.inv_scale;
             }
         } else {
-            for (value, &s) in out.iter_mut().zip(points) {
-                *value = self.log_derivative(s);
+            for ((e, u), z) in delay.iter_mut().zip(&mut inv_scale).zip(&nodes) {
+                let scale;
+                (*e, scale) = self.scaled_delay(*z);
+                *u = scale.inv_scale;
             }
         }
-    }
-
-    /// |βe^{−2πs}|/c and 1/c for Re s = `sigma`, with c = max(1, β|e^{−2πs}|),
-    /// from one exponential.
-    fn delay_magnitude(&self, sigma: f64) -> (f64, f64) {
-        let ln_magnitude = self.rates.beta.ln() - TAU * sigma;
-        if ln_magnitude > 0.0 { (1.0, (-ln_magnitude).exp()) } else { (ln_magnitude.exp(), 1.0) }
+        for (((value, &s), &e), &u) in out.iter_mut().zip(&nodes).zip(&delay).zip(&inv_scale) {
+            let (f, df) = self.polynomials.at(s, e, u);
+            *value = log_ratio(df, f);
+        }
     }
 
     /// det A(s)/c² and its derivative d/ds (det A)/c², with c = max(1, β|e^{−2πs}|)
@@ -268,15 +339,9 @@ impl CharacteristicMatrix {
     /// vanishes; the tests check it against faer's LU of the full 5×5
     /// matrix and against the adjugate form it was expanded from.
     fn scaled_det(&self, s: Complex64) -> (Complex64, Complex64, f64) {
-        let (magnitude, inv_scale) = self.delay_magnitude(s.re);
-        let e = Complex64::from_polar(magnitude, -TAU * s.im);
-        let (f, df) = self.polynomials.at(s, e, inv_scale);
-        (f, df, self.delay_ln_scale(s.re))
-    }
-
-    /// ln c for Re s = `sigma`, c = max(1, β|e^{−2πs}|).
-    fn delay_ln_scale(&self, sigma: f64) -> f64 {
-        (self.rates.beta.ln() - TAU * sigma).max(0.0)
+        let (e, scale) = self.scaled_delay(s);
+        let (f, df) = self.polynomials.at(s, e, scale.inv_scale);
+        (f, df, scale.ln_scale)
     }
 
     /// [`Self::scaled_det`] from the entries of A₁₁ and its adjugate, as
@@ -301,8 +366,7 @@ impl CharacteristicMatrix {
         let p = s * w;
         let p2 = p * p;
         let av = self.rates.alpha * m.v;
-        let (e, ln_scale) = self.scaled_delay(s);
-        let inv_scale = (-ln_scale).exp();
+        let (e, DelayScale { inv_scale, ln_scale, .. }) = self.scaled_delay(s);
 
         let ki = p * m.ci + m.ki;
         let ko = p * m.co + m.ko;
@@ -531,29 +595,39 @@ mod tests {
         assert!(worst < 1e-11, "relative difference {worst:e}");
     }
 
-    /// The nodes of a segment evaluated together give the values one by one,
-    /// to the bit, on lines of constant σ and constant Im s on both sides of
-    /// |βe^{−2πs}| = 1, and on a slanted line.
+    /// The nodes of a segment evaluated together give the values one by
+    /// one: on segments of constant σ (up and down, of table and of other
+    /// lengths, on both sides of |βe^{−2πs}| = 1) to round-off, on segments
+    /// of constant Im s and slanted ones to the bit.
     #[test]
-    fn batched_values_equal_single_values() {
+    fn segment_values_equal_single_values() {
         let m = CharacteristicMatrix::new(
             &MechanicalParams::paper(),
             41.39,
             ThermalRates { alpha: 1.0, beta: 0.97 },
         )
         .unwrap();
-        let t = [-1.0, -0.7, -0.1, 0.0, 0.3, 0.95];
-        let lines: [Vec<Complex64>; 4] = [
-            t.map(|x| Complex64::new(-0.5, 10.0 + 0.5 * x)).to_vec(),
-            t.map(|x| Complex64::new(0.5, 3.0 + 0.5 * x)).to_vec(),
-            t.map(|x| Complex64::new(0.1 * x, 9.5)).to_vec(),
-            t.map(|x| Complex64::new(0.3 * x, 9.5 + x)).to_vec(),
+        let vertical = [
+            (Complex64::new(-0.5, 10.0), Complex64::new(0.0, 0.5)),
+            (Complex64::new(0.5, 3.25), Complex64::new(0.0, -0.25)),
+            (Complex64::new(0.5, 29.0), Complex64::new(0.0, 0.5 / 128.0)),
+            (Complex64::new(0.013, 7.1), Complex64::new(0.0, -0.37)),
         ];
-        for points in lines {
-            let mut batch = vec![Complex64::default(); points.len()];
-            m.log_derivatives(&points, &mut batch);
-            for (s, value) in points.iter().zip(&batch) {
-                assert_eq!(*value, m.log_derivative(*s), "{s}");
+        let other = [
+            (Complex64::new(0.0, 9.5), Complex64::new(0.5, 0.0)),
+            (Complex64::new(0.05, 9.5), Complex64::new(-0.1, 0.0)),
+            (Complex64::new(0.0, 9.5), Complex64::new(0.3, 0.5)),
+        ];
+        for (mid, half) in vertical.into_iter().chain(other) {
+            let mut values = [Complex64::default(); SEGMENT_NODES];
+            m.segment_log_derivatives(mid, half, &mut values);
+            for (s, value) in segment_nodes(mid, half).iter().zip(&values) {
+                let single = m.log_derivative(*s);
+                if half.re == 0.0 {
+                    assert!((value - single).norm() <= 1e-13 * single.norm(), "{s}: {value} vs {single}");
+                } else {
+                    assert_eq!(*value, single, "{s}");
+                }
             }
         }
     }

@@ -2,6 +2,7 @@
 
 use num_complex::Complex64;
 
+use crate::contour::{SEGMENT_NODES, segment_nodes};
 use crate::{Evaluation, Region};
 
 /// Anything whose logarithmic derivative can be evaluated: det A(s) for one
@@ -15,11 +16,11 @@ pub trait LogDerivative {
         self.evaluate(s).log_derivative
     }
 
-    /// f'/f at every point of `points`, into `out` (of the same length):
-    /// the nodes of one quadrature segment. Override when points on a line
-    /// are cheaper together than one by one.
-    fn log_derivatives(&self, points: &[Complex64], out: &mut [Complex64]) {
-        for (value, &s) in out.iter_mut().zip(points) {
+    /// f'/f at the nodes [`segment_nodes`]`(mid, half)` of one quadrature
+    /// segment, in their order. Override when the nodes of a segment are
+    /// cheaper together than one by one.
+    fn segment_log_derivatives(&self, mid: Complex64, half: Complex64, out: &mut [Complex64; SEGMENT_NODES]) {
+        for (value, s) in out.iter_mut().zip(segment_nodes(mid, half)) {
             *value = self.log_derivative(s);
         }
     }
@@ -34,8 +35,8 @@ impl LogDerivative for crate::CharacteristicMatrix {
         crate::CharacteristicMatrix::log_derivative(self, s)
     }
 
-    fn log_derivatives(&self, points: &[Complex64], out: &mut [Complex64]) {
-        crate::CharacteristicMatrix::log_derivatives(self, points, out)
+    fn segment_log_derivatives(&self, mid: Complex64, half: Complex64, out: &mut [Complex64; SEGMENT_NODES]) {
+        crate::CharacteristicMatrix::segment_log_derivatives(self, mid, half, out)
     }
 }
 

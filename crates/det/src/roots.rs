@@ -15,7 +15,9 @@
 
 use num_complex::Complex64;
 
-use crate::contour::{self, ContourFailure, ContourIntegrals, ContourOptions, EdgeQuadrature, MAX_MOMENT};
+use crate::contour::{
+    self, ContourFailure, ContourIntegrals, ContourOptions, ContourReuse, EdgeQuadrature, MAX_MOMENT,
+};
 use crate::newton::{self, LogDerivative, NewtonOptions};
 use crate::region::Region;
 
@@ -193,18 +195,19 @@ pub fn find_roots<F: LogDerivative + ?Sized>(
     hints: &[Complex64],
     options: &RootOptions,
 ) -> RootSet {
-    find_roots_sharing(f, region, hints, options, &[]).0
+    find_roots_sharing(f, region, hints, options, ContourReuse::default()).0
 }
 
 /// As [`find_roots`], reusing edge quadratures of a neighbouring rectangle
-/// (see [`contour::integrate_sharing`]); also returns the quadratures of the
-/// region's own four edges, or none when its contour had to be moved.
+/// and first divisions of the edges (see [`contour::integrate_sharing`]);
+/// also returns the quadratures of the region's own four edges, or none
+/// when its contour had to be moved.
 pub fn find_roots_sharing<F: LogDerivative + ?Sized>(
     f: &F,
     region: &Region,
     hints: &[Complex64],
     options: &RootOptions,
-    shared: &[EdgeQuadrature],
+    reuse: ContourReuse<'_>,
 ) -> (RootSet, Vec<EdgeQuadrature>) {
     let mut stats = SolveStats::default();
     let side = region.width().min(region.height());
@@ -212,14 +215,9 @@ pub fn find_roots_sharing<F: LogDerivative + ?Sized>(
     let mut edges = Vec::new();
     let mut contour = *region;
     for attempt in 0..=OUTWARD_MOVES.len() {
-        let shared = if attempt == 0 { shared } else { &[] };
-        match contour::integrate_sharing(
-            f,
-            &contour,
-            &options.contour,
-            &mut stats.contour_evaluations,
-            shared,
-        ) {
+        let reuse = if attempt == 0 { reuse } else { ContourReuse::default() };
+        match contour::integrate_sharing(f, &contour, &options.contour, &mut stats.contour_evaluations, reuse)
+        {
             Ok((ints, own)) => {
                 stats.contours += 1;
                 if attempt == 0 {

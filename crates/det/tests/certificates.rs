@@ -5,7 +5,8 @@
 use judder_det::contour::ContourOptions;
 use judder_det::newton::NewtonOptions;
 use judder_det::{
-    Certificate, CharacteristicMatrix, ContourFailure, DEFAULT_SIGMA_RANGE, Region, RootOptions, find_roots,
+    Certificate, CharacteristicMatrix, ContourFailure, DEFAULT_SIGMA_RANGE, Region, RootOptions, StripSolver,
+    find_roots,
 };
 use judder_model::{MechanicalParams, ThermalRates};
 
@@ -29,6 +30,35 @@ fn certified_strip_counts_and_finds_three_roots() {
     assert_eq!(set.certificate.status(), "certified");
     assert_eq!(set.count, Some(3));
     assert_eq!(set.roots.len(), 3);
+}
+
+/// Starting the quadrature from the edge divisions of the same strips at
+/// the previous speed (as a sweep does) gives the same certified roots, to
+/// round-off, for no more evaluations, over strips that need bisections.
+#[test]
+fn strips_started_from_the_previous_speeds_layouts_agree() {
+    let options = RootOptions::default();
+    let at = |f: f64| CharacteristicMatrix::new(&MechanicalParams::paper(), f, ThermalRates::UNIT).unwrap();
+    let (before, now) = (at(41.38), at(41.39));
+    let (mut plain_evaluations, mut layout_evaluations) = (0, 0);
+    let mut previous = StripSolver::new(&before, DEFAULT_SIGMA_RANGE, &options);
+    let mut plain = StripSolver::new(&now, DEFAULT_SIGMA_RANGE, &options);
+    let mut started = StripSolver::new(&now, DEFAULT_SIGMA_RANGE, &options);
+    for n in 1..=30 {
+        let layouts = previous.solve(n, &[]).unwrap().layouts;
+        assert_eq!(layouts.len(), 4);
+        let a = plain.solve(n, &[]).unwrap();
+        let b = started.solve_from(n, &[], &layouts).unwrap();
+        assert!(a.certified() && b.certified(), "N = {n}");
+        assert_eq!(a.roots.len(), b.roots.len(), "N = {n}");
+        for (x, y) in a.roots.iter().zip(&b.roots) {
+            assert!((x.s - y.s).norm() < 1e-13, "N = {n}: {} vs {}", x.s, y.s);
+            assert_eq!(x.branch, y.branch);
+        }
+        plain_evaluations += a.stats.contour_evaluations;
+        layout_evaluations += b.stats.contour_evaluations;
+    }
+    assert!(layout_evaluations < plain_evaluations, "{layout_evaluations} vs {plain_evaluations}");
 }
 
 #[test]

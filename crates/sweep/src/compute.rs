@@ -5,6 +5,7 @@
 //! speed from there. Units can therefore run in any order, on any thread or
 //! machine, and their results are assembled by index.
 
+use judder_det::contour::EdgeLayout;
 use judder_det::{
     Branch, Certificate, CharacteristicMatrix, RootOptions, SolveStats, StripSolution, StripSolver,
     solve_strip,
@@ -160,7 +161,9 @@ fn add_solve(stats: &mut WorkStats, s: &SolveStats) {
 /// Speeds are taken in order and, at each speed, the strips N = from..=to in
 /// order, so that neighbouring strips share the quadrature of their common
 /// edge ([`StripSolver`]); each strip's thermal roots are predicted from its
-/// two previous speeds (linear extrapolation) and passed as Newton seeds.
+/// two previous speeds (linear extrapolation) and passed as Newton seeds,
+/// and its contour's quadrature starts from the division of its edges at
+/// the previous speed ([`StripSolver::solve_from`]).
 pub fn compute_unit(map: &MapPlan, unit: UnitId) -> Result<UnitResult, SweepError> {
     let def = map.def();
     let speed_indices = map.unit_speeds(unit.index);
@@ -170,6 +173,7 @@ pub fn compute_unit(map: &MapPlan, unit: UnitId) -> Result<UnitResult, SweepErro
     let strips = def.hot_spots().len();
     let mut per_strip: Vec<Vec<Cell>> = vec![Vec::with_capacity(speeds.len()); strips];
     let mut history: Vec<[Vec<(f64, Complex64)>; 2]> = vec![[Vec::new(), Vec::new()]; strips];
+    let mut layouts: Vec<Vec<EdgeLayout>> = vec![Vec::new(); strips];
     let mut stats = WorkStats::default();
     for ((k, &speed), &rate) in speed_indices.zip(&speeds).zip(&rates) {
         let matrix = matrix_at(def, speed, rate);
@@ -178,8 +182,9 @@ pub fn compute_unit(map: &MapPlan, unit: UnitId) -> Result<UnitResult, SweepErro
             let [anti, inphase] = &mut history[strip];
             let hints: Vec<Complex64> =
                 [predict(anti, speed), predict(inphase, speed)].into_iter().flatten().collect();
-            let solution =
-                solver.solve(n, &hints).expect("a SweepDefinition holds hot-spot numbers in range");
+            let solution = solver
+                .solve_from(n, &hints, &layouts[strip])
+                .expect("a SweepDefinition holds hot-spot numbers in range");
             let get = |b| solution.branch(b).map(|r| r.s);
             let (a, i) = (get(Branch::AntiPhase), get(Branch::InPhase));
             for (history, root) in [(anti, a), (inphase, i)] {
@@ -201,6 +206,7 @@ pub fn compute_unit(map: &MapPlan, unit: UnitId) -> Result<UnitResult, SweepErro
             stats.unstable_mechanical_cells +=
                 u64::from(solution.roots.iter().any(|r| r.branch == Branch::Mechanical && r.s.re > 0.0));
             add_solve(&mut stats, &solution.stats);
+            layouts[strip].clone_from(&solution.layouts);
             per_strip[strip].push(Cell {
                 speed_index: k as u32,
                 hot_spots: n,
