@@ -53,6 +53,35 @@ fn sharded_sweep_merges_to_the_unsharded_files() {
     ok(&["bands", dir]);
 }
 
+/// roots.parquet is compared byte for byte: its writer has no timestamp or
+/// other run-dependent metadata, and the merge streams the same units in the
+/// same order into the same writer (one row group per unit) as the sweep.
+#[test]
+fn merge_format_parquet_writes_the_sweeps_roots_parquet() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = write(tmp.path(), "sweep.json", SWEEP);
+    let reference = tmp.path().join("ref");
+    ok(&["sweep", &file, "--out", reference.to_str().unwrap(), "--quiet", "--format", "parquet"]);
+    let out = tmp.path().join("out");
+    let dir = out.to_str().unwrap();
+    // The shards are run without --format: the merge's option alone decides.
+    for index in 0..2 {
+        ok(&["sweep", &file, "--out", dir, "--shard", &format!("{index}/2"), "--quiet"]);
+    }
+    ok(&["merge", dir, "--format", "parquet", "--quiet"]);
+    assert!(!reference.join("roots.csv").exists() && !out.join("roots.csv").exists());
+    for name in ["roots.parquet", "bands.json", "growth_map.csv"] {
+        assert!(bytes(&reference, name) == bytes(&out, name), "{name} differs");
+    }
+    ok(&["bands", dir]);
+    // --format both: roots.csv as well, the same as a CSV merge's.
+    ok(&["merge", dir, "--format", "both", "--quiet"]);
+    assert!(bytes(&reference, "roots.parquet") == bytes(&out, "roots.parquet"));
+    let csv = tmp.path().join("csv");
+    ok(&["sweep", &file, "--out", csv.to_str().unwrap(), "--quiet"]);
+    assert!(bytes(&csv, "roots.csv") == bytes(&out, "roots.csv"), "roots.csv differs");
+}
+
 #[test]
 fn slurm_array_variables_select_the_same_shard_as_the_flag() {
     let tmp = tempfile::tempdir().unwrap();

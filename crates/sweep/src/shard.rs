@@ -24,8 +24,8 @@ use crate::merge::{self, RunContext};
 use crate::plan::{Plan, Shard, UnitId};
 use crate::store::{SHARDS_DIR, Store};
 use crate::{
-    RunOptions, RunReport, RunSource, Study, StudyReport, SweepDefinition, SweepError, check_size,
-    check_study_size, execute, remove_temporary_files, study_plan, thread_pool, write_study,
+    RootsFormat, RunOptions, RunReport, RunSource, Study, StudyReport, SweepDefinition, SweepError,
+    check_size, check_study_size, execute, remove_temporary_files, study_plan, thread_pool, write_study,
 };
 
 /// What a merge wrote.
@@ -148,7 +148,8 @@ pub fn run_shard(
 
 /// Merges the shards in `out/shards/` into the files the unsharded run
 /// writes in `out` (a sweep's, or a study's whole layout), with `threads`
-/// workers for the band analysis (0: one per core).
+/// workers for the band analysis (0: one per core) and the roots files of
+/// `roots` (those the unsharded run writes with the same format).
 ///
 /// Before anything is written, every shard 0..N−1 must be present, read
 /// complete, be of the same sweep (the same record of the sweep, whose
@@ -157,7 +158,7 @@ pub fn run_shard(
 /// [`SweepError::Shard`] names the first shard at fault (or
 /// [`SweepError::NoShards`]). `out` is locked for the merge; the shards are
 /// kept.
-pub fn merge_shards(out: &Path, threads: usize) -> Result<MergeReport, SweepError> {
+pub fn merge_shards(out: &Path, threads: usize, roots: RootsFormat) -> Result<MergeReport, SweepError> {
     let started = Instant::now();
     let root = out.join(SHARDS_DIR);
     if !root.is_dir() {
@@ -226,7 +227,7 @@ pub fn merge_shards(out: &Path, threads: usize) -> Result<MergeReport, SweepErro
         threads,
         resumed_units: shards.iter().map(|s| s.resumed_units).sum(),
         shards: Some(shards.clone()),
-        roots: judder_results::RootsFormat::Csv,
+        roots,
     };
     let view = Store::sharded(out, count);
     let merged = pool.install(|| match resolved.run {

@@ -11,7 +11,7 @@ use std::path::Path;
 use common::options;
 use judder_sweep::store::Store;
 use judder_sweep::{
-    Overrides, Run, RunSource, Shard, SweepError, merge_shards, run_shard, run_study, run_sweep,
+    Overrides, RootsFormat, Run, RunSource, Shard, SweepError, merge_shards, run_shard, run_study, run_sweep,
 };
 
 const SWEEP: &str = r#"{"name": "shards", "speed_hz": {"from": 39.0, "to": 44.0, "step": 0.05},
@@ -113,7 +113,7 @@ fn one_three_and_four_shards_merge_to_the_unsharded_sweep() {
         shards(SWEEP, dir.path(), count);
         // A shard writes only its checkpoints and its record.
         assert_eq!(files(dir.path()), Vec::<String>::new());
-        let report = merge_shards(dir.path(), 2).unwrap();
+        let report = merge_shards(dir.path(), 2, RootsFormat::Csv).unwrap();
         assert_eq!(report.shards.len(), count);
         let recorded = assert_same(reference.path(), dir.path());
         assert_eq!(recorded[0].as_array().unwrap().len(), count, "summary.json records the {count} shards");
@@ -127,7 +127,7 @@ fn one_three_and_four_shards_merge_to_the_unsharded_study() {
     for count in [1, 3, 4] {
         let dir = tempfile::tempdir().unwrap();
         shards(STUDY, dir.path(), count);
-        merge_shards(dir.path(), 2).unwrap();
+        merge_shards(dir.path(), 2, RootsFormat::Csv).unwrap();
         let recorded = assert_same(reference.path(), dir.path());
         assert_eq!(recorded.len(), 4, "one summary per set");
     }
@@ -162,7 +162,7 @@ fn a_shard_interrupted_and_resumed_merges_identically() {
     let record = shard.join("shard.json");
     let text = std::fs::read_to_string(&record).unwrap().replace("\"complete\": true", "\"complete\": false");
     std::fs::write(&record, text).unwrap();
-    let error = merge_shards(dir.path(), 1).unwrap_err();
+    let error = merge_shards(dir.path(), 1, RootsFormat::Csv).unwrap_err();
     assert!(matches!(error, SweepError::Shard { index: 1, .. }), "{error}");
     // Without --resume its checkpoints are not thrown away.
     let one = Shard::new(1, 2).unwrap();
@@ -175,18 +175,18 @@ fn a_shard_interrupted_and_resumed_merges_identically() {
     let doc = run_shard(&source(SWEEP), one, &resume, &|_| {}).unwrap();
     assert!(doc.complete);
     assert_eq!(doc.run.unwrap().resumed_units, doc.units - 1);
-    merge_shards(dir.path(), 1).unwrap();
+    merge_shards(dir.path(), 1, RootsFormat::Csv).unwrap();
     assert_same(reference.path(), dir.path());
 }
 
 #[test]
 fn merge_refuses_missing_half_written_and_foreign_shards() {
     let dir = tempfile::tempdir().unwrap();
-    let problem = |dir: &Path| match merge_shards(dir, 1) {
+    let problem = |dir: &Path| match merge_shards(dir, 1, RootsFormat::Csv) {
         Err(SweepError::Shard { index, problem, .. }) => (index, problem),
         other => panic!("expected a refused shard, got {other:?}"),
     };
-    assert!(matches!(merge_shards(dir.path(), 1), Err(SweepError::NoShards { .. })));
+    assert!(matches!(merge_shards(dir.path(), 1, RootsFormat::Csv), Err(SweepError::NoShards { .. })));
     let source = source(SWEEP);
     let three = |index| Shard::new(index, 3).unwrap();
     run_shard(&source, three(0), &options(dir.path(), 1), &|_| {}).unwrap();
@@ -220,7 +220,7 @@ fn merge_refuses_missing_half_written_and_foreign_shards() {
     assert_eq!(index, 2);
     assert!(message.contains("another run"), "{message}");
     run_shard(&source, three(2), &restart, &|_| {}).unwrap();
-    merge_shards(dir.path(), 1).unwrap();
+    merge_shards(dir.path(), 1, RootsFormat::Csv).unwrap();
     assert!(dir.path().join("roots.csv").exists());
 }
 

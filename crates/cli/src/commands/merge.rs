@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use judder_sweep::merge_shards;
 use judder_sweep::shard::Merged;
 
-use super::sweep::{print_study_files, print_sweep_files, sweep_failure, threads_or_slurm};
+use super::sweep::{FormatArg, print_study_files, print_sweep_files, sweep_failure, threads_or_slurm};
 use crate::failure::Failure;
 use crate::output::outln;
 
@@ -15,13 +15,15 @@ use crate::output::outln;
 /// Reads DIR/shards/0..N-1/ (written by `judder sweep FILE --out DIR
 /// --shard I/N`, I = 0..N-1, e.g. as the tasks of a Slurm job array:
 /// scripts/slurm/submit.sh) and writes into DIR exactly the files one
-/// unsharded `judder sweep FILE --out DIR` writes, byte for byte:
-/// roots.csv, bands.json, growth_map.csv, critical_speeds.csv, peaks.csv,
-/// rates.csv, sensitivities.json (when the sweep makes them), summary.json
-/// and manifest.json; of a study, DIR/sets/NNNN/… and study.json, study.csv,
-/// worst.csv. summary.json differs from the unsharded run's only in its
-/// "run" object, which records each shard (units, cells, time, threads)
-/// under "shards". The shards are kept (remove DIR/shards when done).
+/// unsharded `judder sweep FILE --out DIR --format FORMAT` writes, byte for
+/// byte: roots.csv (roots.parquet instead or as well with --format
+/// parquet|both), bands.json, growth_map.csv, critical_speeds.csv,
+/// peaks.csv, rates.csv, sensitivities.json (when the sweep makes them),
+/// summary.json and manifest.json; of a study, DIR/sets/NNNN/… and
+/// study.json, study.csv, worst.csv. summary.json differs from the
+/// unsharded run's only in its "run" object, which records each shard
+/// (units, cells, time, threads) under "shards". The shards are kept
+/// (remove DIR/shards when done).
 ///
 /// Checks first, and writes nothing unless every check passes: every shard
 /// 0..N-1 is present, complete (its record says so and every unit has a
@@ -45,12 +47,18 @@ pub struct Args {
     /// Print the summary (a study: study.json) as JSON on stdout when done.
     #[arg(long)]
     json: bool,
+    /// Which roots files to write: roots.csv, roots.parquet (the same columns
+    /// and values, zstd-compressed, one row group per unit of 64 speeds) or
+    /// both, as `judder sweep --format` (whatever --format the shards were
+    /// run with). Every reader takes either.
+    #[arg(long, value_enum, value_name = "FORMAT", default_value_t = FormatArg::Csv)]
+    format: FormatArg,
 }
 
 pub fn run(args: &Args) -> Result<(), Failure> {
     let threads = threads_or_slurm(args.threads)?;
     let started = std::time::Instant::now();
-    let report = merge_shards(&args.dir, threads).map_err(sweep_failure)?;
+    let report = merge_shards(&args.dir, threads, args.format.into()).map_err(sweep_failure)?;
     let seconds = started.elapsed().as_secs_f64();
     let shards = report.shards.len();
     match &report.merged {
