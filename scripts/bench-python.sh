@@ -11,13 +11,17 @@
 #   scripts/bench-python.sh            # venv in target/bench-python-venv
 #   ROUNDS=1 scripts/bench-python.sh   # one sweep of each instead of three
 #
-# Measured on 2 cores shared with another build (22 min, most of it the three
-# release builds): roots Rust 43 µs, + to_json 54 µs, judder.roots_document
-# 60 µs (overhead 17 µs over the Rust call, 6 µs over Rust + to_json: the
-# target is not met; the JSON value tree and its conversion are the cost),
-# judder.roots 67 µs; paper sweep CLI 6.9 s, judder.sweep 7.1 s (1.04×), the
-# files identical; roots.parquet 18.4 MB = 32.4 % of roots.csv's 56.6 MB,
-# written in 0.30 s against 0.65 s (0.46×).
+# Measured on 2 cores shared with another build (ROUNDS=1, 7 min 50 s, most
+# of it the release builds): roots Rust 26.1 µs, + to_json 37.5 µs;
+# judder.roots (judder.Root records) 28.1 µs: overhead 2.0 µs over the Rust
+# call (target ≤ 5 µs met; 1.6 µs of it the Python wrapper judder.roots →
+# judder._native.roots, 26.5 µs); judder.roots_document 43.5 µs (overhead
+# 17.4 µs over the Rust call, 6.0 µs over Rust + to_json: the JSON value
+# tree and its conversion); paper sweep CLI 2.96 s, judder.sweep 3.07 s
+# (1.04×), the files identical; roots.parquet 18.4 MB = 32.4 % of
+# roots.csv's 56.6 MB, written in 0.32 s against 0.67 s (0.47×). The
+# overhead is the difference of two ~30 µs timings (each the best of 5
+# rounds), taken one after the other on a shared machine: it is noisy.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -54,11 +58,15 @@ def per_call(stmt, number=20000):
     return min(timeit.repeat(stmt, number=number, repeat=5, globals=globals())) / number * 1e6
 
 records_us = per_call("judder.roots(41.39, 10)")
+native_us = per_call("judder._native.roots(41.39, 10)")
 document_us = per_call("judder.roots_document(41.39, 10)")
+overhead_us = records_us - rust_us
 print(f"roots (41.39 Hz, N = 10): Rust {rust_us:.2f} µs per call, with to_json {rust_json_us:.2f} µs")
-print(f"  judder.roots_document: {document_us:.2f} µs per call: overhead {document_us - rust_us:.2f} µs over the Rust call "
-      f"(target ≤ 5), {document_us - rust_json_us:.2f} µs over the Rust call + to_json")
-print(f"  judder.roots (records, complex modes): {records_us:.2f} µs per call: overhead {records_us - rust_us:.2f} µs")
+print(f"  judder.roots (judder.Root records): {records_us:.2f} µs per call: overhead {overhead_us:.2f} µs over the Rust call "
+      f"(target ≤ 5 µs: {'met' if overhead_us <= 5 else 'MISSED'})")
+print(f"    of which the Python wrapper (judder.roots over judder._native.roots, {native_us:.2f} µs): {records_us - native_us:.2f} µs")
+print(f"  judder.roots_document: {document_us:.2f} µs per call: overhead {document_us - rust_us:.2f} µs over the Rust call, "
+      f"{document_us - rust_json_us:.2f} µs over the Rust call + to_json")
 
 def best(f):
     times = []

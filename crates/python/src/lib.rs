@@ -12,6 +12,7 @@
 //! `RuntimeError`, never unwound into Python.
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
@@ -22,7 +23,7 @@ use judder_results::{
     Summary,
 };
 use judder_sweep::{Cancel, Overrides, PAPER_SWEEP, Run, RunOptions, RunSource};
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyKeyError, PyRuntimeError, PyValueError};
 use pyo3::intern;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyBytes, PyComplex, PyDict, PyFloat, PyList, PyString};
@@ -166,12 +167,293 @@ fn phasor_complex(py: Python<'_>, phasor: Phasor) -> Bound<'_, PyComplex> {
     PyComplex::from_doubles(py, phasor.amplitude * phase.cos(), phasor.amplitude * phase.sin())
 }
 
-/// The roots of one strip as records: each root of `judder roots --json`
-/// (sigma, im, growth_per_s, frequency_hz, branch, the sensitivity fields)
-/// with `mode` as complex numbers (x1 = 1), `phasors` as in the JSON, and
-/// the strip's `certificate`. The records of a call without `sensitivity`
-/// are built from the solved strip itself (the same floats the JSON
-/// prints), the others from the JSON document.
+/// The keys of a [`Root`] before the sensitivity fields, in the order of
+/// its `to_dict()`.
+const ROOT_KEYS: [&str; 7] = ["sigma", "im", "growth_per_s", "frequency_hz", "branch", "mode", "phasors"];
+/// The keys of a [`Root`] of a call with `sensitivity=True`, after
+/// [`ROOT_KEYS`] and before `certificate`: those of `judder roots
+/// --sensitivity --json`.
+const SENSITIVITY_KEYS: [&str; 3] = ["condition", "ill_conditioned", "sensitivity"];
+
+/// The certificate of one strip, shared by the roots of one `judder.roots`
+/// call.
+#[derive(Debug, PartialEq)]
+struct StripCertificate {
+    /// The argument-principle count; None when no contour was integrated.
+    count: Option<usize>,
+    /// Whether, and why not, the count is certified and every root found.
+    certificate: judder_det::Certificate,
+}
+
+/// One characteristic root of `judder.roots`, holding the solver's values:
+/// Python objects are built only when a field is read.
+///
+/// Attributes: `sigma`, `im` (s = σ + i·Im, dimensionless: time scaled by
+/// ω = 2πf), `growth_per_s` (σ·ω, 1/s), `frequency_hz` (Im·f, Hz), `branch`
+/// ("anti-phase", "in-phase", "mechanical", "unlabelled"), `mode` (dict
+/// x1, x2, x3, u_i, u_o → complex, x1 = 1), `phasors` (the same as
+/// {"amplitude": dimensionless, "phase_deg": degrees}, as `judder roots
+/// --json`'s "mode"), `certificate` (dict of the strip: certified, count,
+/// status, reason), and with `sensitivity=True` `condition`,
+/// `ill_conditioned`, `sensitivity` (None otherwise).
+///
+/// Also a read-only mapping of the same keys (`r["sigma"]`, `keys()`,
+/// `items()`, `get()`); `to_dict()` is the plain dict.
+#[pyclass(frozen, mapping, name = "Root", module = "judder")]
+struct Root {
+    /// The root as the solver returned it.
+    root: judder_det::StripRoot,
+    /// The strip's certificate (one per call).
+    certificate: Arc<StripCertificate>,
+    /// With `sensitivity=True`: the root's `condition`, `ill_conditioned`
+    /// and `sensitivity` of the JSON document, in [`SENSITIVITY_KEYS`] order.
+    sensitivity: Option<Box<[serde_json::Value; 3]>>,
+}
+
+impl Root {
+    /// The record's keys, in `to_dict()` order.
+    fn key_names(&self) -> impl Iterator<Item = &'static str> {
+        let sensitivity: &[&'static str] = if self.sensitivity.is_some() { &SENSITIVITY_KEYS } else { &[] };
+        ROOT_KEYS.into_iter().chain(sensitivity.iter().copied()).chain(["certificate"])
+    }
+
+    /// The value of `key`, None for a key the record does not have.
+    fn item<'py>(&self, py: Python<'py>, key: &str) -> PyResult<Option<Bound<'py, PyAny>>> {
+        let value = match key {
+            "sigma" => PyFloat::new(py, self.root.s.re).into_any(),
+            "im" => PyFloat::new(py, self.root.s.im).into_any(),
+            "growth_per_s" => PyFloat::new(py, self.root.growth_per_s).into_any(),
+            "frequency_hz" => PyFloat::new(py, self.root.frequency_hz).into_any(),
+            "branch" => PyString::new(py, self.root.branch.name()).into_any(),
+            "mode" => self.mode(py)?.into_any(),
+            "phasors" => self.phasors(py)?.into_any(),
+            "certificate" => self.certificate(py)?.into_any(),
+            _ => match (&self.sensitivity, SENSITIVITY_KEYS.iter().position(|k| *k == key)) {
+                (Some(fields), Some(index)) => to_py(py, &fields[index])?,
+                _ => return Ok(None),
+            },
+        };
+        Ok(Some(value))
+    }
+
+    /// The value of `key` (any object), None for a key the record does not have.
+    fn lookup<'py>(&self, py: Python<'py>, key: &Bound<'py, PyAny>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        match key.cast::<PyString>() {
+            Ok(name) => self.item(py, &name.to_cow()?),
+            Err(_) => Ok(None),
+        }
+    }
+
+    /// The five phasors of the mode with their names.
+    fn named_phasors<'py>(&self, py: Python<'py>) -> [(&Bound<'py, PyString>, Phasor); 5] {
+        let m = &self.root.mode;
+        [
+            (intern!(py, "x1"), m.x1),
+            (intern!(py, "x2"), m.x2),
+            (intern!(py, "x3"), m.x3),
+            (intern!(py, "u_i"), m.u_i),
+            (intern!(py, "u_o"), m.u_o),
+        ]
+    }
+
+    /// A sensitivity field as Python objects; None without `sensitivity=True`.
+    fn sensitivity_field<'py>(&self, py: Python<'py>, index: usize) -> PyResult<Option<Bound<'py, PyAny>>> {
+        self.sensitivity.as_ref().map(|fields| to_py(py, &fields[index])).transpose()
+    }
+}
+
+#[pymethods]
+impl Root {
+    /// σ = Re s, dimensionless (growth rate over ω = 2πf).
+    #[getter]
+    fn sigma(&self) -> f64 {
+        self.root.s.re
+    }
+
+    /// Im s, dimensionless (vibration frequency over the rotation speed).
+    #[getter]
+    fn im(&self) -> f64 {
+        self.root.s.im
+    }
+
+    /// Growth rate σ·ω, 1/s (positive: unstable).
+    #[getter]
+    fn growth_per_s(&self) -> f64 {
+        self.root.growth_per_s
+    }
+
+    /// Vibration (judder) frequency Im s · f, Hz.
+    #[getter]
+    fn frequency_hz(&self) -> f64 {
+        self.root.frequency_hz
+    }
+
+    /// "anti-phase", "in-phase", "mechanical" or "unlabelled".
+    #[getter]
+    fn branch(&self) -> &'static str {
+        self.root.branch.name()
+    }
+
+    /// The complex mode: x1, x2, x3, u_i, u_o → complex (x1 = 1), a new dict per read.
+    #[getter]
+    fn mode<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let mode = PyDict::new(py);
+        for (name, phasor) in self.named_phasors(py) {
+            mode.set_item(name, phasor_complex(py, phasor))?;
+        }
+        Ok(mode)
+    }
+
+    /// The mode as `judder roots --json` prints it: x1, … → {"amplitude"
+    /// (relative to |x1|, dimensionless), "phase_deg" (relative to x1,
+    /// degrees)}, a new dict per read.
+    #[getter]
+    fn phasors<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let table = PyDict::new(py);
+        for (name, phasor) in self.named_phasors(py) {
+            let entry = PyDict::new(py);
+            entry.set_item(intern!(py, "amplitude"), phasor.amplitude)?;
+            entry.set_item(intern!(py, "phase_deg"), phasor.phase_deg)?;
+            table.set_item(name, entry)?;
+        }
+        Ok(table)
+    }
+
+    /// The strip's certificate: {"certified": bool, "count": int or None,
+    /// "status": str, "reason": str}, a new dict per read.
+    #[getter]
+    fn certificate<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let strip = &*self.certificate;
+        let dict = PyDict::new(py);
+        dict.set_item(intern!(py, "certified"), strip.certificate.is_certified())?;
+        dict.set_item(intern!(py, "count"), strip.count)?;
+        dict.set_item(intern!(py, "status"), strip.certificate.status())?;
+        dict.set_item(intern!(py, "reason"), strip.certificate.reason())?;
+        Ok(dict)
+    }
+
+    /// With `sensitivity=True`: the root's condition figure (≥ 1,
+    /// dimensionless), as `judder roots --sensitivity --json`; else None.
+    #[getter]
+    fn condition<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        self.sensitivity_field(py, 0)
+    }
+
+    /// With `sensitivity=True`: whether the root is ill-conditioned (nearly
+    /// double: no sensitivities); else None.
+    #[getter]
+    fn ill_conditioned<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        self.sensitivity_field(py, 1)
+    }
+
+    /// With `sensitivity=True`: ds/dθ per parameter, ranked, as `judder
+    /// roots --sensitivity --json` (empty when ill-conditioned); else None.
+    #[getter]
+    fn sensitivity<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        self.sensitivity_field(py, 2)
+    }
+
+    fn __getitem__<'py>(&self, py: Python<'py>, key: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        self.lookup(py, key)?.ok_or_else(|| PyKeyError::new_err(key.clone().unbind()))
+    }
+
+    fn __len__(&self) -> usize {
+        self.key_names().count()
+    }
+
+    fn __contains__(&self, key: &Bound<'_, PyAny>) -> PyResult<bool> {
+        Ok(match key.cast::<PyString>() {
+            Ok(name) => {
+                let name = name.to_cow()?;
+                self.key_names().any(|k| k == name)
+            }
+            Err(_) => false,
+        })
+    }
+
+    fn __iter__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        Ok(self.keys(py)?.as_any().try_iter()?.into_any())
+    }
+
+    /// The keys, in `to_dict()` order.
+    fn keys<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        PyList::new(py, self.key_names())
+    }
+
+    /// The values, in `keys()` order.
+    fn values<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        let values = PyList::empty(py);
+        for key in self.key_names() {
+            values.append(self.item(py, key)?)?;
+        }
+        Ok(values)
+    }
+
+    /// (key, value) pairs, in `keys()` order.
+    fn items<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        let items = PyList::empty(py);
+        for key in self.key_names() {
+            items.append((key, self.item(py, key)?))?;
+        }
+        Ok(items)
+    }
+
+    /// The value of `key`, else `default`.
+    #[pyo3(signature = (key, default=None))]
+    fn get<'py>(
+        &self,
+        py: Python<'py>,
+        key: &Bound<'py, PyAny>,
+        default: Option<Bound<'py, PyAny>>,
+    ) -> PyResult<Option<Bound<'py, PyAny>>> {
+        Ok(self.lookup(py, key)?.or(default))
+    }
+
+    /// The record as a plain dict: sigma, im, growth_per_s, frequency_hz,
+    /// branch, mode, phasors, (condition, ill_conditioned, sensitivity,)
+    /// certificate.
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let dict = PyDict::new(py);
+        for key in self.key_names() {
+            dict.set_item(key, self.item(py, key)?)?;
+        }
+        Ok(dict)
+    }
+
+    /// Equal to another `Root` of the same values (and certificate), or to a
+    /// mapping equal to its `to_dict()`.
+    fn __eq__<'py>(&self, py: Python<'py>, other: &Bound<'py, PyAny>) -> PyResult<Py<PyAny>> {
+        if let Ok(other) = other.cast::<Root>() {
+            let other = other.get();
+            let same = self.root == other.root
+                && self.certificate == other.certificate
+                && self.sensitivity == other.sensitivity;
+            return Ok(PyBool::new(py, same).to_owned().into_any().unbind());
+        }
+        if other.is_instance_of::<PyDict>() {
+            let same = self.to_dict(py)?.as_any().eq(other)?;
+            return Ok(PyBool::new(py, same).to_owned().into_any().unbind());
+        }
+        Ok(py.NotImplemented())
+    }
+
+    fn __repr__(&self) -> String {
+        let r = &self.root;
+        format!(
+            "judder.Root(sigma={:?}, im={:?}, growth_per_s={:?}, frequency_hz={:?}, branch={:?})",
+            r.s.re,
+            r.s.im,
+            r.growth_per_s,
+            r.frequency_hz,
+            r.branch.name()
+        )
+    }
+}
+
+/// The roots of one strip as [`Root`] records (sorted by σ, largest first):
+/// each root of `judder roots --json` with its mode, the strip's certificate
+/// and, with `sensitivity`, the sensitivity fields (from the JSON
+/// document); `document=True` returns the whole JSON document instead.
 #[pyfunction]
 #[pyo3(signature = (speed_hz, hot_spots, params=None, set=None, alpha=None, beta=None, sigma_range=(-0.5, 0.5), sensitivity=false, document=false))]
 #[allow(clippy::too_many_arguments)]
@@ -193,49 +475,17 @@ fn roots<'py>(
     if document {
         return to_py(py, &outcome.to_json());
     }
-    let strip = &outcome.strip;
-    let certificate = PyDict::new(py);
-    certificate.set_item(intern!(py, "certified"), strip.certified())?;
-    certificate.set_item(intern!(py, "count"), strip.count)?;
-    certificate.set_item(intern!(py, "status"), strip.certificate.status())?;
-    certificate.set_item(intern!(py, "reason"), strip.certificate.reason())?;
-    let json = outcome.sensitivity.is_some().then(|| outcome.to_json());
-    let records = PyList::empty(py);
-    for (i, root) in strip.roots.iter().enumerate() {
-        let record = PyDict::new(py);
-        record.set_item(intern!(py, "sigma"), root.s.re)?;
-        record.set_item(intern!(py, "im"), root.s.im)?;
-        record.set_item(intern!(py, "growth_per_s"), root.growth_per_s)?;
-        record.set_item(intern!(py, "frequency_hz"), root.frequency_hz)?;
-        record.set_item(intern!(py, "branch"), root.branch.name())?;
-        let m = &root.mode;
-        let phasors = [
-            (intern!(py, "x1"), m.x1),
-            (intern!(py, "x2"), m.x2),
-            (intern!(py, "x3"), m.x3),
-            (intern!(py, "u_i"), m.u_i),
-            (intern!(py, "u_o"), m.u_o),
-        ];
-        let mode = PyDict::new(py);
-        let table = PyDict::new(py);
-        for (name, phasor) in phasors {
-            mode.set_item(name, phasor_complex(py, phasor))?;
-            let entry = PyDict::new(py);
-            entry.set_item(intern!(py, "amplitude"), phasor.amplitude)?;
-            entry.set_item(intern!(py, "phase_deg"), phasor.phase_deg)?;
-            table.set_item(name, entry)?;
-        }
-        record.set_item(intern!(py, "mode"), mode)?;
-        record.set_item(intern!(py, "phasors"), table)?;
-        if let Some(json) = &json {
-            for key in ["condition", "ill_conditioned", "sensitivity"] {
-                record.set_item(key, to_py(py, &json["roots"][i][key])?)?;
-            }
-        }
-        record.set_item(intern!(py, "certificate"), certificate.copy()?)?;
-        records.append(record)?;
-    }
-    Ok(records.into_any())
+    let mut json = outcome.sensitivity.is_some().then(|| outcome.to_json());
+    let strip = outcome.strip;
+    let certificate = Arc::new(StripCertificate { count: strip.count, certificate: strip.certificate });
+    let records = strip.roots.into_iter().enumerate().map(|(i, root)| {
+        let sensitivity = json.as_mut().map(|json| {
+            let fields = &mut json["roots"][i];
+            Box::new(SENSITIVITY_KEYS.map(|key| fields[key].take()))
+        });
+        Root { root, certificate: Arc::clone(&certificate), sensitivity }
+    });
+    Ok(PyList::new(py, records)?.into_any())
 }
 
 /// `judder modes --json`.
@@ -588,6 +838,7 @@ fn read_roots(py: Python<'_>, dir: PathBuf) -> PyResult<Bound<'_, PyAny>> {
 fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("JudderError", m.py().get_type::<JudderError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<Root>()?;
     m.add_function(wrap_pyfunction!(roots, m)?)?;
     m.add_function(wrap_pyfunction!(modes, m)?)?;
     m.add_function(wrap_pyfunction!(params, m)?)?;

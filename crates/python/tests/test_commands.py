@@ -3,6 +3,7 @@
 import cmath
 import json
 import math
+from collections.abc import Mapping
 
 import pytest
 
@@ -33,27 +34,72 @@ def test_roots_records_carry_the_cli_values_and_complex_modes(cli):
     records = judder.roots(41.39, 10)
     assert len(records) == len(expected["roots"]) >= 2
     for record, root in zip(records, expected["roots"]):
-        assert set(record) == set(root) | {"phasors", "certificate"}
+        assert isinstance(record, judder.Root)
+        d = record.to_dict()
         for key in ["sigma", "im", "growth_per_s", "frequency_hz", "branch"]:
-            assert record[key] == root[key]
-        assert record["phasors"] == root["mode"]
-        assert record["mode"]["x1"] == 1
+            assert d[key] == root[key] == record[key] == getattr(record, key)
+        assert d["phasors"] == root["mode"] == record.phasors
+        assert d["mode"] == record.mode
+        assert record.mode["x1"] == 1
         for name, phasor in root["mode"].items():
-            z = record["mode"][name]
+            z = record.mode[name]
             assert isinstance(z, complex)
             assert math.isclose(abs(z), phasor["amplitude"], rel_tol=1e-12, abs_tol=1e-300)
-        cert = record["certificate"]
+        cert = record.certificate
+        assert cert == d["certificate"] == record["certificate"]
         assert cert["certified"] is expected["certified"] is True
         assert cert["count"] == expected["count"]
         assert cert["status"] == expected["certificate"]["status"]
+        assert cert["reason"] == expected["certificate"]["reason"]
+        assert record.condition is record.ill_conditioned is record.sensitivity is None
+
+
+def test_root_to_dict_has_the_cli_keys_in_order(cli):
+    expected = cli.json("roots", "--speed-hz", "41.39", "--hot-spots", "10")
+    for record, root in zip(judder.roots(41.39, 10), expected["roots"]):
+        keys = list(root)[:-1] + ["mode", "phasors", "certificate"]
+        assert list(root)[-1] == "mode"
+        assert list(record.to_dict()) == keys == record.keys() == list(record)
+        assert type(record.to_dict()) is dict
+        assert len(record) == len(keys)
+
+
+def test_root_is_a_read_only_mapping():
+    record = judder.roots(41.39, 10)[0]
+    assert isinstance(record, Mapping)
+    assert dict(record) == record.to_dict() == record
+    assert dict(record.items()) == record.to_dict()
+    assert record.values() == list(record.to_dict().values())
+    assert "sigma" in record and "condition" not in record and 1 not in record
+    for key in ["nope", "condition", "Sigma", 0]:
+        with pytest.raises(KeyError):
+            record[key]
+    assert record.get("nope") is None and record.get("nope", 1.5) == 1.5
+    assert record.get("sigma") == record.sigma
+    with pytest.raises(AttributeError):
+        record.sigma = 0.0
+    with pytest.raises(TypeError):
+        record["sigma"] = 0.0
+    # Each read builds a new dict: changing one changes nothing else.
+    record.mode["x1"] = 0
+    record.certificate["count"] = 99
+    assert record.mode["x1"] == 1 and record.certificate["count"] != 99
+    again = judder.roots(41.39, 10)
+    assert again[0] == record and again[1] != record
+    assert repr(record).startswith("judder.Root(sigma=") and repr(record.sigma) in repr(record)
 
 
 def test_roots_sensitivity_equals_the_cli(cli):
     expected = cli.json("roots", "--speed-hz", "41.39", "--hot-spots", "10", "--sensitivity")
     assert judder.roots_document(41.39, 10, sensitivity=True) == expected
-    record = judder.roots(41.39, 10, sensitivity=True)[0]
-    assert record["sensitivity"] == expected["roots"][0]["sensitivity"]
-    assert set(record) == set(expected["roots"][0]) | {"phasors", "certificate"}
+    records = judder.roots(41.39, 10, sensitivity=True)
+    for record, root in zip(records, expected["roots"]):
+        for key in ["condition", "ill_conditioned", "sensitivity"]:
+            assert record[key] == getattr(record, key) == record.to_dict()[key] == root[key]
+        keys = [k for k in root if k != "mode"]
+        keys.insert(keys.index("condition"), "mode")
+        keys.insert(keys.index("condition"), "phasors")
+        assert list(record.to_dict()) == keys + ["certificate"]
 
 
 def test_parameters_from_a_dict_a_file_and_settings_equal_the_cli(cli, tmp_path):

@@ -12,17 +12,21 @@ the CLI prints after ``judder: error:``. Computations release the GIL.
 
 from __future__ import annotations
 
+import collections.abc
 import json
 import os
 from pathlib import Path
 from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 from . import _native
-from ._native import JudderError
+from ._native import JudderError, Root
+
+collections.abc.Mapping.register(Root)
 
 __all__ = [
     "JudderError",
     "Result",
+    "Root",
     "modes",
     "params",
     "read",
@@ -49,7 +53,7 @@ def roots(
     beta: Optional[float] = None,
     sigma_range: Tuple[float, float] = (-0.5, 0.5),
     sensitivity: bool = False,
-) -> List[Dict[str, Any]]:
+) -> List[Root]:
     """Every characteristic root of one hot-spot strip at one speed (``judder roots``).
 
     Searches ``sigma_range[0] ≤ σ ≤ sigma_range[1]``, ``N − ½ ≤ Im s < N + ½``
@@ -57,14 +61,19 @@ def roots(
     roots by the argument principle. ``alpha``, ``beta``: the thermal rates of
     Eq. (9), dimensionless (None: 1, or ``set={"rates.alpha": …}``).
 
-    Returns one dict per root: ``sigma``, ``im`` (dimensionless),
-    ``growth_per_s`` (1/s), ``frequency_hz`` (Hz), ``branch`` ("anti-phase",
-    "in-phase", "mechanical", "unlabelled"), ``mode`` (x1, x2, x3, u_i, u_o as
-    complex numbers, x1 = 1), ``phasors`` (the same as amplitude and
-    ``phase_deg``, exactly as ``judder roots --json``), ``certificate``
-    (``certified``, ``count``, ``status``, ``reason`` of the strip), and with
-    ``sensitivity=True`` ``condition``, ``ill_conditioned`` and
-    ``sensitivity`` (ranked ds/dθ per parameter).
+    Returns one :class:`Root` per root, sorted by σ (largest first), with the
+    attributes (and, read-only mapping, the keys) ``sigma``, ``im`` (s = σ +
+    i·Im, dimensionless: time scaled by ω = 2πf), ``growth_per_s`` (σ·ω,
+    1/s), ``frequency_hz`` (Im·f, Hz), ``branch`` ("anti-phase", "in-phase",
+    "mechanical", "unlabelled"), ``mode`` (x1, x2, x3, u_i, u_o as complex
+    numbers, x1 = 1), ``phasors`` (the same as ``amplitude``, relative to
+    |x1|, and ``phase_deg``, degrees, exactly as ``judder roots --json``'s
+    ``mode``), ``certificate`` (``certified``, ``count``, ``status``,
+    ``reason`` of the strip), and with ``sensitivity=True`` ``condition``,
+    ``ill_conditioned`` and ``sensitivity`` (ranked ds/dθ per parameter).
+    A record holds the solver's floats and builds the dicts when read;
+    ``r.to_dict()`` is the plain dict of every key. Every float equals the
+    one ``judder roots --json`` prints.
     """
     return _native.roots(
         speed_hz, hot_spots, params, set, alpha, beta, tuple(sigma_range), sensitivity
