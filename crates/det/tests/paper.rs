@@ -37,10 +37,10 @@ fn table_4_complex_mode_at_41_39_hz() {
     let mode = top.mode;
     // Table 4: amplitude ratio, phase (degrees).
     let table = [
-        (mode.x2, 0.8520, 0.65),
-        (mode.x3, 0.06629, -177.0),
-        (mode.u_i, 0.1336, -223.8),
-        (mode.u_o, 0.1151, -43.1),
+        (mode.x2(), 0.8520, 0.65),
+        (mode.x3(), 0.06629, -177.0),
+        (mode.u_i(), 0.1336, -223.8),
+        (mode.u_o(), 0.1151, -43.1),
     ];
     for (got, amplitude, phase) in table {
         assert!((got.amplitude - amplitude).abs() < 0.0015, "{got:?} vs {amplitude}");
@@ -48,8 +48,8 @@ fn table_4_complex_mode_at_41_39_hz() {
         let tolerance = if phase == -177.0 { 0.5 + 0.5 } else { 0.5 };
         assert!(phase_gap(got.phase_deg, phase) < tolerance, "{got:?} vs {phase}°");
     }
-    assert_eq!(mode.x1.amplitude, 1.0);
-    assert_eq!(mode.x1.phase_deg, 0.0);
+    assert_eq!(mode.x1().amplitude, 1.0);
+    assert_eq!(mode.x1().phase_deg, 0.0);
 }
 
 /// Every strip at three speeds holds exactly one in-phase and one anti-phase

@@ -248,11 +248,11 @@ impl Root {
     fn named_phasors<'py>(&self, py: Python<'py>) -> [(&Bound<'py, PyString>, Phasor); 5] {
         let m = &self.root.mode;
         [
-            (intern!(py, "x1"), m.x1),
-            (intern!(py, "x2"), m.x2),
-            (intern!(py, "x3"), m.x3),
-            (intern!(py, "u_i"), m.u_i),
-            (intern!(py, "u_o"), m.u_o),
+            (intern!(py, "x1"), m.x1()),
+            (intern!(py, "x2"), m.x2()),
+            (intern!(py, "x3"), m.x3()),
+            (intern!(py, "u_i"), m.u_i()),
+            (intern!(py, "u_o"), m.u_o()),
         ]
     }
 

@@ -62,7 +62,7 @@ fn assert_agreement(c: &Case, hot_spots: u32) {
     let phase = profile.u_phase_deg.unwrap();
     assert!(off_anti_phase(phase).abs() < 10.0, "phase {phase}");
     assert!((phase - root.mode.u_phase_deg()).abs() < 0.05, "{phase} vs {}", root.mode.u_phase_deg());
-    let ratio = root.mode.u_o.amplitude / root.mode.u_i.amplitude;
+    let ratio = root.mode.u_o().amplitude / root.mode.u_i().amplitude;
     assert!((profile.u_amplitude_ratio.unwrap() - ratio).abs() < 1e-3, "{profile:?} vs {ratio}");
     assert!(c.analysis.growth.rms_residual < 0.01, "{:?}", c.analysis.growth);
 }

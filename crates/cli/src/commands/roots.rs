@@ -118,10 +118,10 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     for root in &strip.roots {
         modes.row(vec![
             root.branch.name().into(),
-            phasor(root.mode.x2),
-            phasor(root.mode.x3),
-            phasor(root.mode.u_i),
-            phasor(root.mode.u_o),
+            phasor(root.mode.x2()),
+            phasor(root.mode.x3()),
+            phasor(root.mode.u_i()),
+            phasor(root.mode.u_o()),
         ]);
     }
     out!("{}", modes.render())?;
