@@ -3,8 +3,8 @@
 # costs more than 2x the average cell"). Splits the paper sweep's grid
 # (10-100 Hz in 0.01 Hz steps x N 1-30) into 3 x 3 regions, speed thirds x
 # hot-spot thirds, sweeps each on one thread with the release binary and
-# prints per region the compute time per cell (summary.json's grid_s, the
-# units alone, without writing), the argument-principle and Newton
+# prints per region the time per cell of the units (summary.json's grid_s:
+# solving and checkpointing, not the final merge), the argument-principle and Newton
 # evaluations per cell, and the worst region against the whole grid's mean.
 #   scripts/bench-corners.sh [REPEATS]     best of REPEATS (default 3) per region
 set -euo pipefail
@@ -50,7 +50,7 @@ for spec in sorted(glob.glob(os.path.join(work, "*.json"))):
 cells = sum(r[1] for r in rows)
 total = sum(r[2] for r in rows)
 mean = 1e6 * total / cells
-print(f"paper grid in 3 x 3 regions, 1 thread, best of {repeats}; compute time (grid_s) per cell")
+print(f"paper grid in 3 x 3 regions, 1 thread, best of {repeats}; time of the units (grid_s) per cell")
 print(f"{'region':<28}{'cells':>8}{'us/cell':>10}{'x mean':>8}{'AP/cell':>9}{'Newton/cell':>12}")
 for name, n, grid, ap, newton in rows:
     us = 1e6 * grid / n

@@ -47,54 +47,140 @@ pub fn solve_cell(
 
 /// α, β at the speeds `speeds` of a map: the fixed pair, or those of the
 /// Section 2 thermal model (the last complete revolution before the braking
-/// time). In the thermal-rates mode a run of at least
-/// [`MIN_INTERPOLATED_SPEEDS`] speeds (a unit) computes the model exactly
-/// at every [`RATE_NODE_SPACING`]-th speed and the last, interpolates
-/// α − 1 and 1 − β between them (one polynomial through those nodes), and
-/// checks the interpolation against the exact model at the midpoint of
-/// every interval between nodes ([`interpolate_rates`]); the other speeds
-/// are within about [`RATE_CHECK_TOLERANCE`] of the model (1.6e-4 at worst
-/// on the paper grid, inside the 0.1 % asked of it).
+/// time). In the thermal-rates mode the model runs exactly at a few speeds
+/// of a unit and the others are interpolated with checks
+/// ([`interpolate_rates`]); every speed is within about
+/// [`RATE_CHECK_TOLERANCE`] of the model (2.0e-4 at worst on the paper
+/// grid, inside the 0.1 % asked of it).
 pub fn rates_at_speeds(def: &SweepDefinition, speeds: &[f64]) -> Result<Vec<ThermalRates>, SweepError> {
     match def.rates() {
         RatesSpec::Fixed { alpha, beta } => Ok(vec![ThermalRates { alpha, beta }; speeds.len()]),
-        RatesSpec::Thermal { braking_time_s, refine } => interpolate_rates(speeds, |f| {
-            judder_thermal::rates_at(&def.params().thermal, std::f64::consts::TAU * f, braking_time_s, refine)
-                .map_err(|e| SweepError::Thermal(format!("at {f} Hz: {e}")))
-        }),
+        RatesSpec::Thermal { braking_time_s, refine } => {
+            let thermal = &def.params().thermal;
+            let run = |f: f64| {
+                judder_thermal::ThermalRun::new(std::f64::consts::TAU * f, braking_time_s).with_refine(refine)
+            };
+            let failed =
+                |f: f64, e: judder_thermal::ThermalError| SweepError::Thermal(format!("at {f} Hz: {e}"));
+            interpolate_rates(
+                speeds,
+                |f| {
+                    judder_thermal::rates_at(thermal, std::f64::consts::TAU * f, braking_time_s, refine)
+                        .map_err(|e| failed(f, e))
+                },
+                |f| {
+                    let plan = run(f).plan(thermal).map_err(|e| failed(f, e))?;
+                    Ok(RateRegime {
+                        complete_revolutions: plan.complete_revolutions(),
+                        steps_per_rev: plan.steps_per_rev,
+                    })
+                },
+            )
+        }
     }
+}
+
+/// The discrete choices behind the thermal rates at one speed: α and β are
+/// smooth in the speed while both stay the same, and kink or jump where one
+/// changes (the revolutions up to the braking time change every
+/// 1/braking time Hz, the steps per revolution where Eq. 6 needs one more
+/// multiple of 6).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RateRegime {
+    /// Complete revolutions up to the braking time.
+    pub complete_revolutions: u64,
+    /// Time steps per revolution M.
+    pub steps_per_rev: u64,
 }
 
 /// Speeds between two exact nodes of the interpolated thermal rates.
 pub const RATE_NODE_SPACING: usize = 32;
 
-/// Fewest consecutive speeds whose thermal rates are interpolated; fewer
-/// are all computed exactly.
+/// Fewest consecutive speeds whose thermal rates are interpolated as one
+/// run; fewer are split by regime straight away.
 pub const MIN_INTERPOLATED_SPEEDS: usize = RATE_NODE_SPACING + 1;
 
+/// Fewest consecutive speeds of one [`RateRegime`] that are interpolated
+/// (the two ends exact, checked at the middle); fewer are all exact.
+pub const MIN_INTERPOLATED_REGIME: usize = 5;
+
 /// Largest relative error of α − 1 and of 1 − β accepted at a check point
-/// (the midpoints between nodes), 0.01 %. On the thermal-rates paper sweep
-/// 10 of 141 units fail it (kinks where the count of revolutions up to the
-/// braking time changes, relatively largest at low speed) and are computed
-/// exactly; elsewhere the interpolated rates are within 1.6e-4 of the model.
+/// (the midpoints between nodes), 0.01 %.
 pub const RATE_CHECK_TOLERANCE: f64 = 1e-4;
 
-/// The rates at `speeds` (ascending) from `exact` at the nodes (every
-/// [`RATE_NODE_SPACING`]-th speed and the last) and check points (the
-/// midpoints between nodes), interpolated by the polynomial through the
-/// nodes elsewhere; computed exactly everywhere when there are fewer than
-/// [`MIN_INTERPOLATED_SPEEDS`] speeds or a check point is off by more than
-/// [`RATE_CHECK_TOLERANCE`] (a kink or jump the polynomial cannot follow).
+/// The rates at `speeds` (ascending) from `exact`, the thermal model at one
+/// speed, with `regime` telling where it kinks ([`RateRegime`]).
+///
+/// First the whole run: the model at every [`RATE_NODE_SPACING`]-th speed
+/// and the last (the nodes), the polynomial through the nodes elsewhere,
+/// checked against the model at the midpoint of every interval between
+/// nodes. Over a few hundred revolutions the kinks are small and this
+/// passes. Where a check point is off by more than [`RATE_CHECK_TOLERANCE`]
+/// (at low speed, where a revolution more is relatively a bigger change),
+/// the speeds are split into runs of one regime and each is interpolated
+/// the same way on its own (nodes at most [`RATE_NODE_SPACING`] apart and
+/// at both ends), or computed exactly when it is shorter than
+/// [`MIN_INTERPOLATED_REGIME`] or fails its checks. Runs shorter than
+/// [`MIN_INTERPOLATED_SPEEDS`] go to the split at once.
 pub fn interpolate_rates(
     speeds: &[f64],
     exact: impl Fn(f64) -> Result<ThermalRates, SweepError>,
+    regime: impl Fn(f64) -> Result<RateRegime, SweepError>,
 ) -> Result<Vec<ThermalRates>, SweepError> {
-    let all_exact = || speeds.iter().map(|&f| exact(f)).collect();
-    let n = speeds.len();
-    if n < MIN_INTERPOLATED_SPEEDS {
-        return all_exact();
+    // The split reuses what the whole run computed before it failed.
+    let computed: std::cell::RefCell<Vec<(f64, ThermalRates)>> = std::cell::RefCell::default();
+    let exact = |f: f64| {
+        let known = computed.borrow().iter().find(|(g, _)| g.to_bits() == f.to_bits()).map(|&(_, r)| r);
+        match known {
+            Some(rates) => Ok(rates),
+            None => {
+                let rates = exact(f)?;
+                computed.borrow_mut().push((f, rates));
+                Ok(rates)
+            }
+        }
+    };
+    if speeds.len() >= MIN_INTERPOLATED_SPEEDS
+        && let Some(rates) = interpolated_run(speeds, &exact, RATE_NODE_SPACING)?
+    {
+        return Ok(rates);
     }
-    let mut nodes: Vec<usize> = (0..n).step_by(RATE_NODE_SPACING).collect();
+    let regimes = speeds.iter().map(|&f| regime(f)).collect::<Result<Vec<_>, _>>()?;
+    let mut rates = Vec::with_capacity(speeds.len());
+    let mut start = 0;
+    while start < speeds.len() {
+        let end = start + regimes[start..].iter().take_while(|&&r| r == regimes[start]).count();
+        let run = &speeds[start..end];
+        let interpolated = if run.len() >= MIN_INTERPOLATED_REGIME {
+            interpolated_run(run, &exact, RATE_NODE_SPACING.min(run.len() - 1))?
+        } else {
+            None
+        };
+        match interpolated {
+            Some(run_rates) => rates.extend(run_rates),
+            None => {
+                for &f in run {
+                    rates.push(exact(f)?);
+                }
+            }
+        }
+        start = end;
+    }
+    Ok(rates)
+}
+
+/// The rates at `speeds` (at least 3) from `exact` at every `spacing`-th
+/// speed and the last, interpolated by the polynomial through those nodes
+/// elsewhere (Lagrange form in α − 1 and 1 − β, on f − f₀), with `exact`
+/// also at the midpoint of every interval between nodes; None when a
+/// midpoint is off by more than [`RATE_CHECK_TOLERANCE`].
+fn interpolated_run(
+    speeds: &[f64],
+    exact: &impl Fn(f64) -> Result<ThermalRates, SweepError>,
+    spacing: usize,
+) -> Result<Option<Vec<ThermalRates>>, SweepError> {
+    let n = speeds.len();
+    let mut nodes: Vec<usize> = (0..n).step_by(spacing).collect();
     if nodes.last() != Some(&(n - 1)) {
         nodes.push(n - 1);
     }
@@ -102,8 +188,6 @@ pub fn interpolate_rates(
     for &k in &nodes {
         known[k] = Some(exact(speeds[k])?);
     }
-    // Deviations from 1 (α − 1, 1 − β) at the nodes, interpolated in the
-    // Lagrange form on x = f − f₀ (the nodes are few and well spread).
     let xs: Vec<f64> = nodes.iter().map(|&k| speeds[k] - speeds[0]).collect();
     let deviations: Vec<[f64; 2]> = nodes
         .iter()
@@ -129,11 +213,11 @@ pub fn interpolate_rates(
         let got = interpolate(speeds[k]);
         let off = |got: f64, want: f64| (got - want).abs() > RATE_CHECK_TOLERANCE * want.abs() + f64::EPSILON;
         if off(got.alpha - 1.0, want.alpha - 1.0) || off(1.0 - got.beta, 1.0 - want.beta) {
-            return all_exact();
+            return Ok(None);
         }
         known[k] = Some(want);
     }
-    Ok(known.iter().zip(speeds).map(|(known, &f)| known.unwrap_or_else(|| interpolate(f))).collect())
+    Ok(Some(known.iter().zip(speeds).map(|(known, &f)| known.unwrap_or_else(|| interpolate(f))).collect()))
 }
 
 /// Counts an uncertified cell under its reason.
@@ -236,50 +320,84 @@ mod tests {
             .map_err(|e| SweepError::Thermal(e.to_string()))
     }
 
+    fn paper_regime(f: f64) -> Result<RateRegime, SweepError> {
+        let thermal = judder_model::ThermalParams::paper();
+        let plan = judder_thermal::ThermalRun::new(std::f64::consts::TAU * f, 10.0)
+            .with_refine(4)
+            .plan(&thermal)
+            .map_err(|e| SweepError::Thermal(e.to_string()))?;
+        Ok(RateRegime {
+            complete_revolutions: plan.complete_revolutions(),
+            steps_per_rev: plan.steps_per_rev,
+        })
+    }
+
     /// Units of the thermal-rates paper sweep at its slowest, a middle and
     /// its fastest speeds: α − 1 and 1 − β within 0.1 % of the model at
-    /// every speed, exact at the nodes.
+    /// every speed, exact where the model ran, which is at a fraction of
+    /// the speeds (at 10 Hz, where the whole unit fails its checks, in
+    /// runs of one regime).
     #[test]
     fn interpolated_rates_follow_the_thermal_model() {
-        for first in [10.0, 41.0, 99.37] {
+        for (first, most_calls) in [(10.0, 24), (41.0, 5), (99.37, 5)] {
             let speeds: Vec<f64> = (0..64).map(|k| first + 0.01 * f64::from(k)).collect();
-            let rates = interpolate_rates(&speeds, paper_rates).unwrap();
+            let called = std::cell::RefCell::new(Vec::new());
+            let counted = |f: f64| {
+                called.borrow_mut().push(f);
+                paper_rates(f)
+            };
+            let rates = interpolate_rates(&speeds, counted, paper_regime).unwrap();
+            let called = called.into_inner();
+            assert!(called.len() <= most_calls, "{first} Hz: {} runs of the model", called.len());
             let mut worst: f64 = 0.0;
-            for (k, (&f, got)) in speeds.iter().zip(&rates).enumerate() {
+            for (&f, got) in speeds.iter().zip(&rates) {
                 let want = paper_rates(f).unwrap();
-                if k % RATE_NODE_SPACING == 0 || k == speeds.len() - 1 {
-                    assert_eq!(*got, want, "node {k}");
+                if called.contains(&f) {
+                    assert_eq!(*got, want, "{f} Hz");
                 }
                 worst = worst
                     .max(((got.alpha - 1.0) - (want.alpha - 1.0)).abs() / (want.alpha - 1.0))
                     .max(((1.0 - got.beta) - (1.0 - want.beta)).abs() / (1.0 - want.beta));
             }
-            // The revolutions counted up to the braking time change every
-            // 0.1 Hz at 10 Hz: kinks the polynomial rounds off, 1.4e-4 there.
             assert!(worst < 1e-3, "{first} Hz: relative error {worst:e}");
         }
     }
 
-    /// A jump between nodes fails a check point: every speed is computed
-    /// exactly. Short runs are exact too.
+    /// A jump between nodes fails a check point; the speeds are then taken
+    /// by regime, and a jump inside a regime makes that regime exact.
+    /// Regimes shorter than [`MIN_INTERPOLATED_REGIME`] are exact.
     #[test]
-    fn rates_with_a_jump_are_computed_exactly() {
+    fn rates_with_a_jump_follow_it() {
+        let tenth = |f: f64| (10.0 * f + 1e-9).floor() as u64;
+        let regime = |f: f64| Ok(RateRegime { complete_revolutions: tenth(f), steps_per_rev: 6 });
+        let one_regime = |_: f64| Ok(RateRegime { complete_revolutions: 1, steps_per_rev: 6 });
         let jumpy = |f: f64| {
-            let step = if f > 40.2 { 2e-6 } else { 0.0 };
+            let step = if tenth(f) >= 402 { 2e-6 } else { 0.0 };
             Ok(ThermalRates { alpha: 1.0 + 1e-5 + step, beta: 1.0 - 3e-6 })
         };
         let speeds: Vec<f64> = (0..64).map(|k| 40.0 + 0.01 * f64::from(k)).collect();
-        let rates = interpolate_rates(&speeds, jumpy).unwrap();
+        let close = |got: &ThermalRates, want: ThermalRates| {
+            (got.alpha - want.alpha).abs() <= 1e-15 && (got.beta - want.beta).abs() <= 1e-15
+        };
+        // Split at the jump: every speed right.
+        let rates = interpolate_rates(&speeds, jumpy, regime).unwrap();
         for (&f, got) in speeds.iter().zip(&rates) {
-            assert_eq!(*got, jumpy(f).unwrap(), "{f} Hz");
+            assert!(close(got, jumpy(f).unwrap()), "{f} Hz: {got:?}");
         }
-        let short = &speeds[..MIN_INTERPOLATED_SPEEDS - 1];
+        // A jump the regimes do not know of: exact everywhere.
         let calls = std::cell::Cell::new(0);
         let counted = |f: f64| {
             calls.set(calls.get() + 1);
-            paper_rates(f)
+            jumpy(f)
         };
-        interpolate_rates(short, counted).unwrap();
+        let rates = interpolate_rates(&speeds, counted, one_regime).unwrap();
+        for (&f, got) in speeds.iter().zip(&rates) {
+            assert_eq!(*got, jumpy(f).unwrap(), "{f} Hz");
+        }
+        assert_eq!(calls.get(), speeds.len());
+        let short = &speeds[..MIN_INTERPOLATED_REGIME - 1];
+        calls.set(0);
+        interpolate_rates(short, counted, one_regime).unwrap();
         assert_eq!(calls.get(), short.len());
     }
 }

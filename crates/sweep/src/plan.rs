@@ -274,6 +274,8 @@ fn fingerprint(def: &SweepDefinition) -> String {
         canonical["rates_interpolation"] = serde_json::json!({
             "node_spacing": crate::compute::RATE_NODE_SPACING,
             "check_tolerance": crate::compute::RATE_CHECK_TOLERANCE,
+            "split_by": "revolutions and steps per revolution",
+            "min_regime_speeds": crate::compute::MIN_INTERPOLATED_REGIME,
         });
     }
     Sha256::digest(canonical.to_string().as_bytes()).iter().map(|b| format!("{b:02x}")).collect()

@@ -1,7 +1,10 @@
 //! Times `rates_for_speeds` on the paper sweep's 9001 speeds 10, 10.01, …,
 //! 100 Hz (10 s braking, default refinement K = 4), the issue 4 target
 //! (≤ 30 s on 2 cores). Run by `scripts/bench-thermal.sh`; the thread count
-//! comes from `RAYON_NUM_THREADS`.
+//! comes from `RAYON_NUM_THREADS`. With a path argument it also writes the
+//! rates there as CSV (speed_hz,alpha,beta, shortest round-trip floats), the
+//! reference `scripts/bench-thermal-rates.sh` checks a sweep's rates.csv
+//! against.
 
 use std::time::Instant;
 
@@ -37,5 +40,12 @@ fn main() {
     for f in [10.0, 41.39, 100.0] {
         let r = at(f);
         println!("{f} Hz: alpha = {:.12}, beta = {:.12}", r.alpha, r.beta);
+    }
+    if let Some(path) = std::env::args().nth(1) {
+        let mut csv = String::from("speed_hz,alpha,beta\n");
+        for (f, r) in speeds.iter().zip(&rates) {
+            csv.push_str(&format!("{f:?},{:?},{:?}\n", r.alpha, r.beta));
+        }
+        std::fs::write(&path, csv).unwrap_or_else(|e| panic!("writing {path}: {e}"));
     }
 }
