@@ -8,7 +8,7 @@ use rayon::prelude::*;
 use crate::SweepError;
 use crate::compute::compute_unit;
 use crate::plan::{Plan, UnitId};
-use crate::store::{Store, unit_rows};
+use crate::store::{Store, VerifiedUnit, unit_rows};
 
 /// A flag that stops a run between units: set it (from any thread, e.g. a
 /// signal handler's or the Python module's on Ctrl-C) and the workers start
@@ -49,10 +49,10 @@ pub struct ExecuteReport {
     pub computed_units: usize,
     /// Units taken from valid checkpoints of an earlier run (`resume`).
     pub resumed_units: usize,
-    /// The SHA-256 of every checkpoint file written or checked, by global
-    /// unit index (None for a unit outside the selection), for
+    /// The digests of every unit's files written or checked, by global unit
+    /// index (None for a unit outside the selection), for
     /// [`Store::with_verified`]: the merge of the same run only parses them.
-    pub verified: Vec<Option<[u8; 32]>>,
+    pub verified: Vec<Option<VerifiedUnit>>,
 }
 
 /// Computes the units `selection` of `plan` on the current rayon pool and
@@ -73,7 +73,7 @@ pub fn execute(
 ) -> Result<ExecuteReport, SweepError> {
     let done = AtomicU64::new(0);
     let resumed = AtomicUsize::new(0);
-    let digests: Vec<Option<(usize, [u8; 32])>> = selection
+    let digests: Vec<Option<(usize, VerifiedUnit)>> = selection
         .par_iter()
         .with_max_len(1)
         .map(|&unit| {
@@ -85,8 +85,8 @@ pub fn execute(
             let (cells, digest) = match resume.then(|| store.load_with_digest(plan, unit)).flatten() {
                 Some((checkpoint, digest)) => {
                     resumed.fetch_add(1, Ordering::Relaxed);
-                    store.rows(plan, unit, &checkpoint)?;
-                    (checkpoint.unit.cells.len() as u64, digest)
+                    let rows = store.rows(plan, unit, &checkpoint)?;
+                    (checkpoint.unit.cells.len() as u64, digest.with_rows(&rows))
                 }
                 None => {
                     let result = compute_unit(map, unit)?;

@@ -241,7 +241,7 @@ pub fn merge_shards(out: &Path, threads: usize, roots: RootsFormat) -> Result<Me
         // A study writes its sets one after the other: every checkpoint is
         // checked before the first, and then only parsed.
         crate::Run::Study(study) => {
-            let digests: Vec<Option<[u8; 32]>> = (0..plan.unit_count())
+            let digests: Vec<Option<crate::store::VerifiedUnit>> = (0..plan.unit_count())
                 .into_par_iter()
                 .with_max_len(1)
                 .map(|g| view.verify(plan, plan.unit(g)))

@@ -10,8 +10,6 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use sha2::{Digest, Sha256};
-
 use judder_model::Branch;
 use judder_results::{Checkpoint, RootRow, UnitResult, rows_block};
 
@@ -31,6 +29,31 @@ pub const MAX_UNIT_WORK: u64 = 1 << 39;
 /// directory: shard I is `DIR/shards/I/`.
 pub const SHARDS_DIR: &str = "shards";
 
+/// What a run knows of one unit's files after writing or checking them: the
+/// XXH3-128 digests of the checkpoint file and (when the run wrote or read
+/// it) of the rows file. A later read in the same process that sees the same
+/// bytes again skips the checks ([`Store::with_verified`]). XXH3 is not a
+/// cryptographic hash, and need not be: it recognises the process's own
+/// files, while the checkpoint's SHA-256 checksums guard them across runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct VerifiedUnit {
+    checkpoint: u128,
+    rows: Option<u128>,
+}
+
+/// The XXH3-128 digest of a file's bytes ([`VerifiedUnit`]).
+fn digest(bytes: &[u8]) -> u128 {
+    twox_hash::XxHash3_128::oneshot(bytes)
+}
+
+impl VerifiedUnit {
+    /// The same, with the digest of the rows block `rows` as the unit's
+    /// rows file holds it.
+    pub fn with_rows(self, rows: &[u8]) -> Self {
+        Self { rows: Some(digest(rows)), ..self }
+    }
+}
+
 /// A directory of unit checkpoints, or the view of a sharded run's shards
 /// as one store (for the merge).
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -39,10 +62,10 @@ pub struct Store {
     /// The shard count of a view of `dir` = `DIR/shards`: unit k lies in
     /// the store of shard k mod N, `DIR/shards/(k mod N)/.partial`.
     shards: Option<usize>,
-    /// SHA-256 of each unit's checkpoint file (by global index) as
-    /// [`Self::verify`] found it valid: a file with these bytes is not
+    /// The digests of each unit's files (by global index) as this process
+    /// wrote them or found them valid: a file with these bytes is not
     /// checked again ([`Self::with_verified`]).
-    verified: Option<Arc<Vec<Option<[u8; 32]>>>>,
+    verified: Option<Arc<Vec<Option<VerifiedUnit>>>>,
 }
 
 fn write_error(path: &Path, source: std::io::Error) -> SweepError {
@@ -110,8 +133,8 @@ impl Store {
     }
 
     /// Saves a finished unit: its rows block (`count` rows), then its
-    /// checkpoint with the checksums of both. Returns the SHA-256 of the
-    /// checkpoint file, for [`Self::with_verified`].
+    /// checkpoint with the checksums of both. Returns the digests of both
+    /// files, for [`Self::with_verified`].
     pub fn save(
         &self,
         plan: &Plan,
@@ -119,7 +142,7 @@ impl Store {
         result: &UnitResult,
         rows: &[u8],
         count: u64,
-    ) -> Result<[u8; 32], SweepError> {
+    ) -> Result<VerifiedUnit, SweepError> {
         let map = &plan.maps()[unit.map];
         let global = map.first_unit() + unit.index;
         let dir = self.unit_dir(global);
@@ -127,7 +150,7 @@ impl Store {
         judder_io::atomic_write_unsynced(&self.rows_path(global), rows)?;
         let text = Checkpoint::text(map.fingerprint(), result, rows, count);
         judder_io::atomic_write_unsynced(&self.checkpoint_path(global), text.as_bytes())?;
-        Ok(Sha256::digest(text.as_bytes()).into())
+        Ok(VerifiedUnit { checkpoint: digest(text.as_bytes()), rows: Some(digest(rows)) })
     }
 
     /// The checkpoint of `unit` if it exists, is intact (its checksum), belongs
@@ -142,25 +165,25 @@ impl Store {
         self.load_with_digest(plan, unit).map(|(checkpoint, _)| checkpoint)
     }
 
-    /// [`Self::load`] with the SHA-256 of the checkpoint file, for
-    /// [`Self::with_verified`].
-    pub fn load_with_digest(&self, plan: &Plan, unit: UnitId) -> Option<(Checkpoint, [u8; 32])> {
+    /// [`Self::load`] with the digest of the checkpoint file, for
+    /// [`Self::with_verified`] (add the rows file's with
+    /// [`VerifiedUnit::with_rows`]).
+    pub fn load_with_digest(&self, plan: &Plan, unit: UnitId) -> Option<(Checkpoint, VerifiedUnit)> {
         let global = plan.maps()[unit.map].first_unit() + unit.index;
         let bytes =
             judder_io::read_capped(&self.checkpoint_path(global), judder_results::MAX_JSON_BYTES).ok()?;
-        let digest: [u8; 32] = Sha256::digest(&bytes).into();
-        if self.is_verified(global, &digest) {
-            return serde_json::from_slice(&bytes).ok().map(|checkpoint| (checkpoint, digest));
+        let verified = VerifiedUnit { checkpoint: digest(&bytes), rows: None };
+        if self.verified_unit(global, verified.checkpoint).is_some() {
+            return serde_json::from_slice(&bytes).ok().map(|checkpoint| (checkpoint, verified));
         }
-        Self::check(plan, unit, &bytes).map(|(checkpoint, _)| (checkpoint, digest))
+        Self::check(plan, unit, &bytes).map(|(checkpoint, _)| (checkpoint, verified))
     }
 
-    /// Whether `digest` is the verified digest of unit `global`'s checkpoint.
-    fn is_verified(&self, global: usize, digest: &[u8; 32]) -> bool {
-        self.verified
-            .as_ref()
-            .and_then(|verified| verified.get(global))
-            .is_some_and(|d| d.as_ref() == Some(digest))
+    /// What is known of unit `global` if `checkpoint` is the digest of its
+    /// verified checkpoint file.
+    fn verified_unit(&self, global: usize, checkpoint: u128) -> Option<VerifiedUnit> {
+        let known = (*self.verified.as_ref()?.get(global)?)?;
+        (known.checkpoint == checkpoint).then_some(known)
     }
 
     /// [`Self::load`] with the unit's rows block ([`Self::rows`]): the
@@ -177,33 +200,40 @@ impl Store {
         else {
             return Ok(None);
         };
-        if self.is_verified(global, &Sha256::digest(&bytes).into()) {
-            let Ok(checkpoint) = serde_json::from_slice(&bytes) else {
+        if let Some(known) = self.verified_unit(global, digest(&bytes)) {
+            let Ok(checkpoint) = serde_json::from_slice::<Checkpoint>(&bytes) else {
                 return Ok(None);
             };
+            if let Some(rows_digest) = known.rows
+                && let Ok(rows) = std::fs::read(self.rows_path(global))
+                && digest(&rows) == rows_digest
+            {
+                return Ok(Some((checkpoint, rows)));
+            }
             let rows = self.rows(plan, unit, &checkpoint)?;
             return Ok(Some((checkpoint, rows)));
         }
         Ok(Self::check(plan, unit, &bytes))
     }
 
-    /// As [`Self::load`], returning the SHA-256 of the valid checkpoint's
+    /// As [`Self::load`], returning the digest of the valid checkpoint's
     /// file instead, for [`Self::with_verified`].
-    pub fn verify(&self, plan: &Plan, unit: UnitId) -> Option<[u8; 32]> {
+    pub fn verify(&self, plan: &Plan, unit: UnitId) -> Option<VerifiedUnit> {
         let global = plan.maps()[unit.map].first_unit() + unit.index;
         let bytes =
             judder_io::read_capped(&self.checkpoint_path(global), judder_results::MAX_JSON_BYTES).ok()?;
-        Self::check(plan, unit, &bytes).map(|_| Sha256::digest(&bytes).into())
+        Self::check(plan, unit, &bytes).map(|_| VerifiedUnit { checkpoint: digest(&bytes), rows: None })
     }
 
-    /// The same store, trusting the checkpoint files whose SHA-256 is
+    /// The same store, trusting the files whose digests are
     /// `digests[global index]`, as found by [`Self::verify`] or returned by
     /// [`Self::save`] (one per unit of the plan, None for a unit not
-    /// verified): [`Self::load`] then only parses them. A merge checks
-    /// every unit once before it writes anything (or takes the digests of
-    /// the checkpoints its own run wrote), and does not pay for the checks
-    /// again; a file changed since is checked in full.
-    pub fn with_verified(mut self, digests: Vec<Option<[u8; 32]>>) -> Self {
+    /// verified): [`Self::load`] then only parses a checkpoint, and a rows
+    /// file with a known digest is taken as it is. A merge checks every
+    /// unit once before it writes anything (or takes the digests of the
+    /// files its own run wrote), and does not pay for the checks again; a
+    /// file changed since is checked in full.
+    pub fn with_verified(mut self, digests: Vec<Option<VerifiedUnit>>) -> Self {
         self.verified = Some(Arc::new(digests));
         self
     }

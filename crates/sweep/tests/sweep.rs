@@ -105,6 +105,45 @@ fn resumed_run_writes_the_same_files() {
     assert_eq!(read(full.path(), "roots.csv"), read(stale.path(), "roots.csv"));
 }
 
+/// The merge trusts a file of its own run only while it holds the bytes the
+/// run wrote: a rows file changed after the save is formatted again from
+/// the checkpoint (and written back), a changed checkpoint fails its
+/// checksum and the unit is not taken.
+#[test]
+fn verified_files_changed_after_the_save_are_not_trusted() {
+    let def = sweep(
+        r#"{"name": "trust", "speed_hz": {"from": 40.0, "to": 41.5, "step": 0.01}, "hot_spots": {"from": 9, "to": 10}}"#,
+    );
+    let plan = Plan::single(def.clone());
+    let dir = tempfile::tempdir().unwrap();
+    let store = Store::in_dir(dir.path());
+    store.prepare(false, false).unwrap();
+    let unit = UnitId { map: 0, index: 0 };
+    let result = compute_unit(&plan.maps()[0], unit).unwrap();
+    let (rows, count) = unit_rows(&plan, unit, &result);
+    let mut verified = vec![None; plan.unit_count()];
+    verified[0] = Some(store.save(&plan, unit, &result, &rows, count).unwrap());
+    let trusting = store.clone().with_verified(verified);
+    let (_, got) = trusting.load_with_rows(&plan, unit).unwrap().unwrap();
+    assert_eq!(got, rows);
+
+    let rows_path = store.rows_path(0);
+    let mut damaged = rows.clone();
+    let digit = damaged.iter().rposition(u8::is_ascii_digit).unwrap();
+    damaged[digit] = if damaged[digit] == b'1' { b'2' } else { b'1' };
+    std::fs::write(&rows_path, &damaged).unwrap();
+    let (_, got) = trusting.load_with_rows(&plan, unit).unwrap().unwrap();
+    assert_eq!(got, rows);
+    assert_eq!(std::fs::read(&rows_path).unwrap(), rows);
+
+    let checkpoint_path = store.checkpoint_path(0);
+    let text = std::fs::read_to_string(&checkpoint_path).unwrap();
+    let changed = text.replacen("\"certified\":true", "\"certified\":false", 1);
+    assert_ne!(changed, text);
+    std::fs::write(&checkpoint_path, changed).unwrap();
+    assert!(trusting.load_with_rows(&plan, unit).unwrap().is_none());
+}
+
 /// Saves the checkpoint of unit 0 of `def`, as a run killed after it would.
 fn save_first_unit(def: &SweepDefinition, out: &Path) {
     let plan = Plan::single(def.clone());
