@@ -106,6 +106,20 @@ impl NewtonResult {
     }
 }
 
+/// |z|, by √(re² + im²) where that neither overflows nor underflows, else
+/// by `hypot`: the same value within an ulp, at a fraction of the cost of
+/// the run's most frequent transcendental.
+fn modulus(z: Complex64) -> f64 {
+    let square = z.norm_sqr();
+    if square.is_normal() { square.sqrt() } else { z.norm() }
+}
+
+/// ln|z| (see [`modulus`]).
+fn ln_modulus(z: Complex64) -> f64 {
+    let square = z.norm_sqr();
+    if square.is_normal() { 0.5 * square.ln() } else { z.norm().ln() }
+}
+
 /// Deflated logarithmic derivative f'/f − Σ 1/(s − r_j) and deflated ln|f|.
 fn deflated(eval: Evaluation, s: Complex64, known: &[Complex64]) -> (Complex64, f64) {
     let mut log_derivative = eval.log_derivative;
@@ -113,7 +127,7 @@ fn deflated(eval: Evaluation, s: Complex64, known: &[Complex64]) -> (Complex64, 
     for &r in known {
         let d = s - r;
         log_derivative -= d.inv();
-        ln_abs -= d.norm().ln();
+        ln_abs -= ln_modulus(d);
     }
     (log_derivative, ln_abs)
 }
@@ -153,7 +167,7 @@ pub fn newton<F: LogDerivative + ?Sized>(
             return result(s, Termination::Singular, iteration, evaluations, f64::NAN);
         }
         let mut step = log_derivative.inv();
-        let full_length = step.norm();
+        let full_length = modulus(step);
         if full_length > options.max_step {
             step *= options.max_step / full_length;
         }
@@ -172,13 +186,13 @@ pub fn newton<F: LogDerivative + ?Sized>(
             next_eval = f.evaluate(next);
             evaluations += 1;
         }
-        let length = step.norm();
+        let length = modulus(step);
         s = next;
         eval = next_eval;
         if !region.contains(s) {
             return result(s, Termination::LeftRegion, iteration + 1, evaluations, length);
         }
-        let scale = s.norm().max(1.0);
+        let scale = modulus(s).max(1.0);
         if length <= options.step_tolerance * scale
             || (length > 0.5 * previous_step && length <= options.floor_tolerance * scale)
         {
@@ -192,6 +206,26 @@ pub fn newton<F: LogDerivative + ?Sized>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The cheap modulus agrees with `hypot` to an ulp at every scale, and
+    /// is exact where √(re² + im²) would overflow or underflow.
+    #[test]
+    fn modulus_agrees_with_hypot() {
+        for exponent in (-320..=308).step_by(7) {
+            for (re, im) in [(3.0, 4.0), (1.0, 1e-9), (-0.7, 0.2), (0.0, -1.0)] {
+                let z = Complex64::new(re, im) * 10f64.powi(exponent);
+                let (fast, exact) = (modulus(z), z.norm());
+                assert!((fast - exact).abs() <= f64::EPSILON * exact, "{z}: {fast} vs {exact}");
+                if exact > 0.0 && exact.is_finite() {
+                    let (fast, exact) = (ln_modulus(z), exact.ln());
+                    assert!((fast - exact).abs() <= 4.0 * f64::EPSILON * exact.abs().max(1.0), "{z}");
+                }
+            }
+        }
+        assert_eq!(modulus(Complex64::default()), 0.0);
+        assert_eq!(modulus(Complex64::new(1e300, 1e300)), 1e300f64.hypot(1e300));
+        assert_eq!(modulus(Complex64::new(f64::INFINITY, 0.0)), f64::INFINITY);
+    }
 
     /// f(s) = (s − 1)(s − 1.00001)(s + 2i): two roots 1e-5 apart.
     struct Cubic;
