@@ -10,8 +10,8 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use judder_det::{
-    CharacteristicMatrix, DEFAULT_SIGMA_RANGE, Parameter, Region, RootDerivatives, RootOptions, find_roots,
-    solve_strip,
+    CharacteristicMatrix, DEFAULT_SIGMA_RANGE, Parameter, Region, RootDerivatives, RootOptions, StripSolver,
+    find_roots, solve_strip,
 };
 use judder_model::{MechanicalParams, ThermalRates};
 use num_complex::Complex64;
@@ -37,6 +37,7 @@ fn evaluation(c: &mut Criterion) {
     });
     c.bench_function("log_derivative (faer LU)", |b| b.iter(|| matrix.log_derivative_faer(black_box(s))));
     c.bench_function("null_vector", |b| b.iter(|| matrix.null_vector(black_box(s))));
+    c.bench_function("face_phase_deg (closed form)", |b| b.iter(|| matrix.face_phase_deg(black_box(s))));
 }
 
 fn strip(c: &mut Criterion) {
@@ -48,6 +49,13 @@ fn strip(c: &mut Criterion) {
     });
     c.bench_function("solve_strip (roots + modes + branches), N=10", |b| {
         b.iter(|| solve_strip(&matrix, black_box(10), DEFAULT_SIGMA_RANGE, &[], &options).unwrap())
+    });
+    c.bench_function("solve_labelled_from (roots + branches, as a sweep), N=10", |b| {
+        b.iter(|| {
+            StripSolver::new(&matrix, DEFAULT_SIGMA_RANGE, &options)
+                .solve_labelled_from(black_box(10), &[], &[])
+                .unwrap()
+        })
     });
     let low = Region::strip(3, DEFAULT_SIGMA_RANGE.0, DEFAULT_SIGMA_RANGE.1).unwrap();
     c.bench_function("certified roots, strip N=3 at 41.39 Hz", |b| {

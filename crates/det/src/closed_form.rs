@@ -12,6 +12,8 @@
 //! - Aᵢ = αv·Kᵢ²·Qᵢᵢ, Aₒ = αv·Kₒ²·Qₒₒ (degree 6), with Q_ab = w_aᵀ adj(A₁₁) w_b
 //!   for w_i = (1, 0, −1), w_o = (0, 1, −1),
 //! - B = (αv)²·Kᵢ²·Kₒ²·R (degree 6), R = (1,1,1) A₁₁ (1,1,1)ᵀ,
+//! - X = αv·Kᵢ·Kₒ·Qᵢₒ (degree 6), the coupling of the two faces through the
+//!   mechanical block (B·Δ = Aᵢ·Aₒ − X² by Jacobi's identity),
 //! - Pᵢ = 1 + αv·Kᵢ, Pₒ = 1 + αv·Kₒ (degree 1), K = c·p + k per contact.
 //!
 //! Δ, Aᵢ, Aₒ and B have real coefficients that depend on the parameters and
@@ -101,6 +103,8 @@ pub(crate) struct DetPolynomials {
     a_inner: WithDerivative,
     a_outer: WithDerivative,
     b: WithDerivative,
+    /// X (values only: the face ratio needs no derivative).
+    x_cross: Sextic,
     /// Pᵢ = p_inner[0] + p_inner[1]·s.
     p_inner: [f64; 2],
     /// Pₒ = p_outer[0] + p_outer[1]·s.
@@ -140,11 +144,15 @@ impl DetPolynomials {
         let a_inner = combine(&[(av, &product(&k_inner2[..3], &q_ii[..5]))]);
         let a_outer = combine(&[(av, &product(&k_outer2[..3], &q_oo[..5]))]);
         let b_poly = combine(&[(av * av, &product(&product(&k_inner2[..3], &k_outer2[..3])[..5], &r))]);
+        // Q_io = w_iᵀ adj(A₁₁) w_o with w_i = (1, 0, −1), w_o = (0, 1, −1).
+        let q_io = combine(&[(1.0, &adj12), (-1.0, &adj13), (-1.0, &adj23), (1.0, &adj33)]);
+        let x_cross = combine(&[(av, &product(&product(&k_inner, &k_outer)[..3], &q_io[..5]))]);
         Self {
             delta: WithDerivative::in_s(&delta, omega),
             a_inner: WithDerivative::in_s(&a_inner, omega),
             a_outer: WithDerivative::in_s(&a_outer, omega),
             b: WithDerivative::in_s(&b_poly, omega),
+            x_cross: WithDerivative::in_s(&x_cross, omega).value,
             p_inner: [1.0 + av * m.ki, av * m.ci * omega],
             p_outer: [1.0 + av * m.ko, av * m.co * omega],
         }
@@ -176,5 +184,34 @@ impl DetPolynomials {
         let f = delta * tt + e * cross + e2 * b;
         let df = ddelta * tt + delta * (dt_i * t_o + t_i * dt_o) + e * dcross + e2 * (db - b * (2.0 * TAU));
         (f, df)
+    }
+
+    /// uₒ/uᵢ of the null vector of A at a root s (see the module docs),
+    /// given ê and u as for [`Self::at`]: of the two equal forms, the one
+    /// whose numerator loses fewer digits to cancellation. Meaningless
+    /// away from a root; infinite or NaN where the faces do not couple
+    /// (X = 0) and the mode lives on one face.
+    pub(crate) fn face_ratio(&self, s: Complex64, e: Complex64, u: f64) -> Complex64 {
+        let s2 = s * s;
+        let s3 = s2 * s;
+        let s4 = s2 * s2;
+        let powers = [Complex64::new(1.0, 0.0), s, s2, s3, s4, s4 * s, s3 * s3];
+        let value = |coefficients: &Sextic| -> Complex64 {
+            coefficients.iter().zip(&powers).map(|(c, p)| p * c).sum()
+        };
+        let delta = value(&self.delta.value);
+        let ex = e * value(&self.x_cross);
+        let t_i = u - e * (s * self.p_inner[1] + self.p_inner[0]);
+        let t_o = u - e * (s * self.p_outer[1] + self.p_outer[0]);
+        let (inner_left, inner_right) = (delta * t_i, e * value(&self.a_inner.value));
+        let (outer_left, outer_right) = (delta * t_o, e * value(&self.a_outer.value));
+        let inner = inner_left + inner_right;
+        let outer = outer_left + outer_right;
+        // Cancellation: size of the terms over the size of their sum (sizes
+        // |re| + |im|, within √2 of the modulus, enough to choose by).
+        let size = |z: Complex64| z.l1_norm();
+        let inner_loss = (size(inner_left) + size(inner_right)) * size(outer);
+        let outer_loss = (size(outer_left) + size(outer_right)) * size(inner);
+        if inner_loss <= outer_loss { inner / ex } else { ex / outer }
     }
 }

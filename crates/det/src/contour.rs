@@ -289,6 +289,42 @@ const NODE_WEIGHTS: [(f64, f64); NODES] = {
     weights
 };
 
+/// The real weights of one node in the sums Fₙ of
+/// [`SegmentSamples::leading_moments`]: wₖ·xⁿ and (wₖ − w_g)·xⁿ for
+/// n < ERROR_MOMENTS, x the node's abscissa on [−1, 1].
+#[derive(Debug, Clone, Copy)]
+struct MomentWeights {
+    kronrod: [f64; ERROR_MOMENTS],
+    difference: [f64; ERROR_MOMENTS],
+}
+
+/// [`MomentWeights`] of the nodes, in the order of [`SegmentSamples::values`].
+const MOMENT_WEIGHTS: [MomentWeights; NODES] = {
+    let mut weights =
+        [MomentWeights { kronrod: [0.0; ERROR_MOMENTS], difference: [0.0; ERROR_MOMENTS] }; NODES];
+    let mut i = 0;
+    while i < NODES {
+        let (wk, wg) = NODE_WEIGHTS[i];
+        let x = if i == 0 {
+            0.0
+        } else if i % 2 == 1 {
+            -SEGMENT_ABSCISSAE[(i - 1) / 2]
+        } else {
+            SEGMENT_ABSCISSAE[(i - 1) / 2]
+        };
+        let mut power = 1.0;
+        let mut n = 0;
+        while n < ERROR_MOMENTS {
+            weights[i].kronrod[n] = wk * power;
+            weights[i].difference[n] = (wk - wg) * power;
+            power *= x;
+            n += 1;
+        }
+        i += 1;
+    }
+    weights
+};
+
 /// One accepted segment of an edge: its end points and f'/f(z)·(b − a)/(4πi)
 /// at the rule's nodes, in the order centre, then (mid − h·x_j, mid + h·x_j)
 /// for each Kronrod abscissa x_j.
@@ -328,20 +364,33 @@ impl SegmentSamples {
 
     /// Kronrod moments k = 0..ERROR_MOMENTS in the normalisation (c, ρ) and
     /// the error estimate of the segment (see [`integrate`]).
+    ///
+    /// On the segment ζ = ζ_m + η·x with ζ_m the normalised midpoint and η
+    /// the normalised half-length, so Σ w·f·ζᵏ = Σₙ C(k, n)·ζ_mᵏ⁻ⁿ·ηⁿ·Fₙ
+    /// with the real-weighted sums Fₙ = Σ w·xⁿ·f ([`MOMENT_WEIGHTS`]): a
+    /// node costs six real-by-complex products instead of the powers of ζ.
     fn leading_moments(&self, center: Complex64, scale: f64) -> ([Complex64; ERROR_MOMENTS], f64) {
-        let mut kronrod = [Complex64::default(); ERROR_MOMENTS];
-        let mut gauss = [Complex64::default(); ERROR_MOMENTS];
-        let inv_scale = 1.0 / scale;
-        for (i, (&z, &value)) in self.nodes().iter().zip(&self.values).enumerate() {
-            let (wk, wg) = NODE_WEIGHTS[i];
-            let zeta = (z - center) * inv_scale;
-            let mut term = value;
-            for k in 0..ERROR_MOMENTS {
-                kronrod[k] += term * wk;
-                gauss[k] += term * wg;
-                term *= zeta;
+        // Fₙ of the Kronrod rule and of the Kronrod-minus-Gauss difference.
+        let mut kronrod_sums = [Complex64::default(); ERROR_MOMENTS];
+        let mut difference_sums = [Complex64::default(); ERROR_MOMENTS];
+        for (value, weights) in self.values.iter().zip(&MOMENT_WEIGHTS) {
+            for n in 0..ERROR_MOMENTS {
+                kronrod_sums[n] += value * weights.kronrod[n];
+                difference_sums[n] += value * weights.difference[n];
             }
         }
+        let inv_scale = 1.0 / scale;
+        let zeta_mid = (0.5 * (self.a + self.b) - center) * inv_scale;
+        let eta = 0.5 * (self.b - self.a) * inv_scale;
+        let from_sums = |f: &[Complex64; ERROR_MOMENTS]| {
+            [
+                f[0],
+                zeta_mid * f[0] + eta * f[1],
+                zeta_mid * (zeta_mid * f[0] + 2.0 * eta * f[1]) + eta * eta * f[2],
+            ]
+        };
+        let kronrod = from_sums(&kronrod_sums);
+        let differences = from_sums(&difference_sums);
         // Error of moment k relative to the size r^k of ζ^k on the segment,
         // with QUADPACK's estimate min(d, (200 d)^1.5) for the Kronrod result
         // given the Gauss–Kronrod difference d (Piessens et al., 1983).
@@ -352,8 +401,8 @@ impl SegmentSamples {
             .sqrt();
         let mut size = 1.0;
         let mut difference_squared = 0.0_f64;
-        for (k, g) in kronrod.iter().zip(&gauss) {
-            difference_squared = difference_squared.max((k - g).norm_sqr() / (size * size));
+        for d in &differences {
+            difference_squared = difference_squared.max(d.norm_sqr() / (size * size));
             size *= r;
         }
         let difference = difference_squared.sqrt();
@@ -414,7 +463,7 @@ impl EdgeLayout {
     /// quadrature makes; the whole edge when the layout is empty or does
     /// not describe a division.
     fn segments(&self, a: Complex64, b: Complex64) -> Vec<(Complex64, Complex64, u32)> {
-        let whole = vec![(a, b, 0)];
+        let whole = || vec![(a, b, 0)];
         let mut segments = Vec::with_capacity(self.depths.len());
         let mut leaves = self.depths.iter().peekable();
         // Depth-first, first half first: leaves come out in order.
@@ -430,10 +479,10 @@ impl EdgeLayout {
                     stack.push((mid, sb, depth + 1));
                     stack.push((sa, mid, depth + 1));
                 }
-                _ => return whole,
+                _ => return whole(),
             }
         }
-        if leaves.next().is_some() || segments.is_empty() { whole } else { segments }
+        if leaves.next().is_some() || segments.is_empty() { whole() } else { segments }
     }
 }
 
@@ -541,15 +590,17 @@ pub fn integrate_sharing<F: LogDerivative + ?Sized>(
         let (moments, e) = seg.leading_moments(center, scale);
         (e <= options.tolerance * (seg.b - seg.a).norm() / perimeter).then_some((moments, e))
     };
-    let mut leading = [Complex64::default(); ERROR_MOMENTS];
-    let mut error = 0.0;
+    let mut total = EdgeSums::default();
     let mut edges = Vec::with_capacity(4);
     for (k, edge) in Edge::ALL.into_iter().enumerate() {
         let (a, b) = (corners[k], corners[(k + 1) % 4]);
         let reused = reuse.shared.iter().find(|e| e.start == b && e.end == a).and_then(|e| {
             let q = e.reversed();
-            let sums: Option<Vec<_>> = q.segments.iter().map(&accept).collect();
-            sums.map(|sums| (q, sums))
+            let mut sums = EdgeSums::default();
+            for seg in &q.segments {
+                sums.add(accept(seg)?);
+            }
+            Some((q, sums))
         });
         let (quadrature, sums) = match reused {
             Some(pair) => pair,
@@ -564,14 +615,10 @@ pub fn integrate_sharing<F: LogDerivative + ?Sized>(
                 (quadrature, sums)
             }
         };
-        for (moments, e) in sums {
-            for (t, m) in leading.iter_mut().zip(moments) {
-                *t += m;
-            }
-            error += e;
-        }
+        total.add((sums.moments, sums.error));
         edges.push(quadrature);
     }
+    let EdgeSums { moments: leading, error } = total;
     let value = leading[0];
     let nearest = value.re.round();
     if (value.re - nearest).abs() > 1e-3 || value.im.abs() > 1e-3 || nearest < 0.0 {
@@ -595,6 +642,22 @@ pub fn integrate_sharing<F: LogDerivative + ?Sized>(
 /// Leading moments and error estimate of an accepted segment.
 type SegmentSums = ([Complex64; ERROR_MOMENTS], f64);
 
+/// Leading moments and error estimates summed over segments.
+#[derive(Debug, Clone, Copy, Default)]
+struct EdgeSums {
+    moments: [Complex64; ERROR_MOMENTS],
+    error: f64,
+}
+
+impl EdgeSums {
+    fn add(&mut self, (moments, error): SegmentSums) {
+        for (total, m) in self.moments.iter_mut().zip(moments) {
+            *total += m;
+        }
+        self.error += error;
+    }
+}
+
 /// Adaptive quadrature of one edge, starting from the division `first`
 /// (segments (start, end, depth) in order, the whole edge a → b at depth 0
 /// without a layout): bisect until `accept` takes every segment (it meets
@@ -607,12 +670,13 @@ fn integrate_edge<F: LogDerivative + ?Sized>(
     options: &ContourOptions,
     accept: &impl Fn(&SegmentSamples) -> Option<SegmentSums>,
     evaluations: &mut usize,
-) -> Result<(EdgeQuadrature, Vec<SegmentSums>), ContourFailure> {
+) -> Result<(EdgeQuadrature, EdgeSums), ContourFailure> {
     let (a, b) = (first[0].0, first[first.len() - 1].1);
     let mut segments = Vec::with_capacity(first.len());
-    let mut sums = Vec::with_capacity(first.len());
+    let mut sums = EdgeSums::default();
     // Explicit stack of segments (start, end, depth), last pushed first out.
-    let mut stack: Vec<_> = first.into_iter().rev().collect();
+    let mut stack = first;
+    stack.reverse();
     let mut bisected = false;
     while let Some((sa, sb, depth)) = stack.pop() {
         let seg = sample_segment(f, (sa, sb, depth), bound, evaluations).map_err(|(at, finite)| {
@@ -624,7 +688,7 @@ fn integrate_edge<F: LogDerivative + ?Sized>(
         })?;
         if let Some(sum) = accept(&seg) {
             segments.push(seg);
-            sums.push(sum);
+            sums.add(sum);
         } else if depth < options.max_depth {
             bisected = true;
             let mid = 0.5 * (sa + sb);
@@ -718,6 +782,30 @@ mod tests {
             assert!((ints.moments[k] - want).norm() < 1e-8, "k = {k}");
         }
         assert!(n >= 4 * 21);
+    }
+
+    /// The moments from the real-weighted sums equal the direct sums of
+    /// w·f·ζᵏ ([`SegmentSamples::add_moments`]) on segments across and
+    /// far from the centre, of every dyadic length.
+    #[test]
+    fn leading_moments_equal_the_direct_sums() {
+        let f = Poly(vec![Complex64::new(0.1, 0.2), Complex64::new(-0.3, -0.1)]);
+        let (center, scale) = (Complex64::new(0.05, -0.02), 0.5);
+        for (a, b) in [
+            (Complex64::new(-0.5, -0.5), Complex64::new(0.5, -0.5)),
+            (Complex64::new(0.5, -0.5), Complex64::new(0.5, -0.375)),
+            (Complex64::new(0.5, 0.49), Complex64::new(0.5, 0.5)),
+            (Complex64::new(0.4, 0.5), Complex64::new(-0.5, 0.5)),
+        ] {
+            let seg = sample_segment(&f, (a, b, 0), 1e9, &mut 0).unwrap();
+            let (fast, _) = seg.leading_moments(center, scale);
+            let mut direct = [Complex64::default(); MAX_MOMENT + 1];
+            seg.add_moments(center, scale, ERROR_MOMENTS - 1, &mut direct);
+            for k in 0..ERROR_MOMENTS {
+                let size = seg.values.iter().map(|v| v.norm()).sum::<f64>();
+                assert!((fast[k] - direct[k]).norm() <= 1e-15 * size, "{a} → {b}, moment {k}");
+            }
+        }
     }
 
     #[test]

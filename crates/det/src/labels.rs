@@ -16,7 +16,8 @@
 //! d = 1 − βe^{−2πs}(1 + εαv·K), mechanical ones far from it. In- and
 //! anti-phase are read at ε = 1, from the modes themselves: of the thermal
 //! pair, the root whose u_o is further from u_i in phase is anti-phase (a
-//! lone thermal root: |∠(u_o/u_i)| > 90°). Under strong coupling the two
+//! lone thermal root: |∠(u_o/u_i)| > 90°), the phases read off the closed
+//! form ([`CharacteristicMatrix::face_phase_deg`]) without a null vector. Under strong coupling the two
 //! thermal roots of a lattice point can exchange their shapes on the way
 //! (their paths pass near a branch point in the ε-plane), so the shape at
 //! ε = 1, not the origin, names them.
@@ -34,8 +35,8 @@
 use judder_model::{Branch, ParamKey};
 use num_complex::Complex64;
 
-use crate::newton::{self, NewtonOptions};
-use crate::{CharacteristicMatrix, ComplexMode, Parameter, Region, RootDerivatives};
+use crate::newton::{self, NewtonOptions, modulus};
+use crate::{CharacteristicMatrix, Parameter, Region, RootDerivatives};
 
 /// Largest thermal coupling αv·|K(p)| (dimensionless: expansion per
 /// revolution over the contact's dynamic compliance) at which the labels
@@ -66,9 +67,9 @@ impl Look {
         let m = matrix.params();
         let p = s * matrix.omega();
         let av = matrix.rates().alpha * m.v;
-        let coupling = av * (p * m.ci + m.ki).norm().max((p * m.co + m.ko).norm());
+        let coupling = av * modulus(p * m.ci + m.ki).max(modulus(p * m.co + m.ko));
         let (di, d_o) = matrix.thermal_loop_factors(s);
-        Self { coupling, loop_factor: di.norm().min(d_o.norm()) }
+        Self { coupling, loop_factor: modulus(di).min(modulus(d_o)) }
     }
 
     /// Whether the family is plain: coupling at most `weak`, and the loop
@@ -78,37 +79,39 @@ impl Look {
     }
 }
 
-/// The thermal label of a root by the phase of its face expansions.
-fn by_phase(mode: &ComplexMode) -> Branch {
-    if mode.u_phase_deg().abs() > 90.0 { Branch::AntiPhase } else { Branch::InPhase }
+/// The thermal label of a root by the phase ∠(u_o/u_i) of its face
+/// expansions, degrees.
+fn by_phase(face_phase_deg: f64) -> Branch {
+    if face_phase_deg.abs() > 90.0 { Branch::AntiPhase } else { Branch::InPhase }
 }
 
 /// The branch of each root of one strip, in the order given (see the module
-/// documentation). `modes` are the roots' complex modes at `matrix`.
-pub fn classify(matrix: &CharacteristicMatrix, roots: &[Complex64], modes: &[ComplexMode]) -> Vec<Branch> {
+/// documentation).
+pub fn classify(matrix: &CharacteristicMatrix, roots: &[Complex64]) -> Vec<Branch> {
     let looks: Vec<Look> = roots.iter().map(|&s| Look::of(matrix, s)).collect();
     let thermal = looks.iter().filter(|l| l.loop_factor <= THERMAL_CLEAR).count();
     if looks.iter().all(|l| l.plain(WEAK_COUPLING)) && thermal <= 2 {
-        return fast_labels(&looks, modes);
+        return fast_labels(matrix, roots, &looks);
     }
-    continued_labels(matrix, roots, modes, WEAK_COUPLING)
+    continued_labels(matrix, roots, WEAK_COUPLING)
 }
 
 /// Labels read at ε = 1 (every root plain): thermal where the loop factor
 /// is small, the phases deciding in- and anti-phase ([`phase_labels`]).
-fn fast_labels(looks: &[Look], modes: &[ComplexMode]) -> Vec<Branch> {
+fn fast_labels(matrix: &CharacteristicMatrix, roots: &[Complex64], looks: &[Look]) -> Vec<Branch> {
     let thermal: Vec<bool> = looks.iter().map(|l| l.loop_factor <= THERMAL_CLEAR).collect();
-    phase_labels(&thermal, modes)
+    phase_labels(matrix, roots, &thermal)
 }
 
 /// In- and anti-phase labels of the thermal roots (`thermal[i]`) by their
-/// modes at ε = 1, the others mechanical: of a pair, the root whose u_o is
-/// further from u_i in phase is anti-phase; otherwise each thermal root by
-/// its own phase (|∠(u_o/u_i)| > 90° anti-phase).
-fn phase_labels(thermal: &[bool], modes: &[ComplexMode]) -> Vec<Branch> {
+/// face phases at ε = 1, the others mechanical: of a pair, the root whose
+/// u_o is further from u_i in phase is anti-phase; otherwise each thermal
+/// root by its own phase (|∠(u_o/u_i)| > 90° anti-phase).
+fn phase_labels(matrix: &CharacteristicMatrix, roots: &[Complex64], thermal: &[bool]) -> Vec<Branch> {
     let indices: Vec<usize> = (0..thermal.len()).filter(|&i| thermal[i]).collect();
     let mut branches = vec![Branch::Mechanical; thermal.len()];
-    let opposition = |i: usize| modes[i].u_phase_deg().abs();
+    let face_phase = |i: usize| matrix.face_phase_deg(roots[i]);
+    let opposition = |i: usize| face_phase(i).abs();
     match indices.as_slice() {
         [i, j] => {
             let (anti, inphase) = if opposition(*i) >= opposition(*j) { (*i, *j) } else { (*j, *i) };
@@ -117,7 +120,7 @@ fn phase_labels(thermal: &[bool], modes: &[ComplexMode]) -> Vec<Branch> {
         }
         several => {
             for &i in several {
-                branches[i] = by_phase(&modes[i]);
+                branches[i] = by_phase(face_phase(i));
             }
         }
     }
@@ -135,28 +138,23 @@ const STEP_MOVE_MAX: f64 = 0.05;
 /// STEP_MOVE_MAX / STEP_FRACTION_OF_GAP for a lone root).
 const CORRECTION_FRACTION_OF_GAP: f64 = 0.1;
 
-/// The labels of the roots `roots` (complex modes `modes`) of one strip:
-/// thermal or mechanical by continuation in the coupling scale ε from 1
-/// down to where each root's family is plain, then in- or anti-phase by the
-/// modes at ε = 1 ([`phase_labels`]). The roots are followed together, so
+/// The labels of the roots `roots` of one strip: thermal or mechanical by
+/// continuation in the coupling scale ε from 1 down to where each root's
+/// family is plain, then in- or anti-phase by the face phases at ε = 1
+/// ([`phase_labels`]). The roots are followed together, so
 /// that each step can be kept short against their distances, and paths that
 /// meet (a root jumping onto another's path) are caught: both are then
 /// [`Branch::Unlabelled`], as is a root whose continuation fails. `weak` is
 /// the coupling αv·|K| at which a family counts as plain
 /// ([`WEAK_COUPLING`] in [`classify`]; smaller values follow the roots
 /// further, for tests).
-pub fn continued_labels(
-    matrix: &CharacteristicMatrix,
-    roots: &[Complex64],
-    modes: &[ComplexMode],
-    weak: f64,
-) -> Vec<Branch> {
+pub fn continued_labels(matrix: &CharacteristicMatrix, roots: &[Complex64], weak: f64) -> Vec<Branch> {
     let ends = continue_to_weak_coupling(matrix, roots, weak);
     let thermal: Vec<bool> = ends
         .iter()
         .map(|end| end.as_ref().is_some_and(|(weak, s)| Look::of(weak, *s).loop_factor <= THERMAL_CLEAR))
         .collect();
-    let mut labels = phase_labels(&thermal, modes);
+    let mut labels = phase_labels(matrix, roots, &thermal);
     for (label, end) in labels.iter_mut().zip(&ends) {
         if end.is_none() {
             *label = Branch::Unlabelled;
@@ -301,9 +299,8 @@ mod tests {
         let m = CharacteristicMatrix::new(&MechanicalParams::paper(), 41.39, ThermalRates::UNIT).unwrap();
         let strip = solve_strip(&m, 10, DEFAULT_SIGMA_RANGE, &[], &RootOptions::default()).unwrap();
         let roots: Vec<Complex64> = strip.roots.iter().map(|r| r.s).collect();
-        let modes: Vec<ComplexMode> = strip.roots.iter().map(|r| r.mode).collect();
         let branches: Vec<Branch> = strip.roots.iter().map(|r| r.branch).collect();
-        assert_eq!(continued_labels(&m, &roots, &modes, 1e-6), branches);
+        assert_eq!(continued_labels(&m, &roots, 1e-6), branches);
     }
 
     #[test]

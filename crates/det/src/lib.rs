@@ -66,6 +66,81 @@ pub struct StripRoot {
     pub mode: ComplexMode,
 }
 
+/// One root of a strip and its family, without its mode: what a sweep keeps
+/// of each root.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LabelledRoot {
+    /// The root s = σ + iN, dimensionless.
+    pub s: Complex64,
+    /// Thermal in-phase, thermal anti-phase, mechanical or unlabelled.
+    pub branch: Branch,
+}
+
+/// All roots of the strip of one hot-spot number, labelled but without
+/// their complex modes ([`StripSolver::solve_labelled_from`]): the roots,
+/// certificate, statistics and layouts are those of the [`StripSolution`]
+/// of the same solve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LabelledStrip {
+    /// Hot-spot number N.
+    pub hot_spots: u32,
+    /// The rectangle searched: σ range × [N − ½, N + ½).
+    pub region: Region,
+    /// Roots in the region by the argument principle; None when no contour
+    /// could be integrated ([`RootSet::count`]).
+    pub count: Option<usize>,
+    /// Whether, and why not, the count is certified and all roots found.
+    pub certificate: Certificate,
+    /// Roots sorted by σ, largest first.
+    pub roots: Vec<LabelledRoot>,
+    /// Work done.
+    pub stats: SolveStats,
+    /// As [`StripSolution::layouts`].
+    pub layouts: Vec<contour::EdgeLayout>,
+}
+
+impl LabelledStrip {
+    /// Whether the count is certified and every counted root was found.
+    pub fn certified(&self) -> bool {
+        self.certificate.is_certified()
+    }
+
+    /// The root of the given branch, if the strip has one.
+    pub fn branch(&self, branch: Branch) -> Option<&LabelledRoot> {
+        self.roots.iter().find(|r| r.branch == branch)
+    }
+
+    /// The rightmost root (largest σ).
+    pub fn rightmost(&self) -> Option<&LabelledRoot> {
+        self.roots.first()
+    }
+
+    /// The same solution with the roots' complex modes, growth rates and
+    /// frequencies at `matrix` (the matrix the strip was solved for).
+    pub fn with_modes(self, matrix: &CharacteristicMatrix) -> StripSolution {
+        let roots = self
+            .roots
+            .iter()
+            .map(|&LabelledRoot { s, branch }| StripRoot {
+                s,
+                growth_per_s: matrix.growth_per_s(s),
+                frequency_hz: matrix.frequency_hz(s),
+                branch,
+                mode: ComplexMode::at(matrix, s),
+            })
+            .collect();
+        StripSolution {
+            hot_spots: self.hot_spots,
+            region: self.region,
+            count: self.count,
+            certificate: self.certificate,
+            roots,
+            stats: self.stats,
+            layouts: self.layouts,
+        }
+    }
+}
+
 /// All roots of the strip of one hot-spot number.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StripSolution {
@@ -154,6 +229,18 @@ impl<'a> StripSolver<'a> {
         hints: &[Complex64],
         layouts: &[contour::EdgeLayout],
     ) -> Result<StripSolution, DetError> {
+        Ok(self.solve_labelled_from(hot_spots, hints, layouts)?.with_modes(self.matrix))
+    }
+
+    /// As [`Self::solve_from`] without the complex modes: the labels need
+    /// only the face phases ([`CharacteristicMatrix::face_phase_deg`]), so
+    /// a sweep, which keeps roots and labels, forms no null vector.
+    pub fn solve_labelled_from(
+        &mut self,
+        hot_spots: u32,
+        hints: &[Complex64],
+        layouts: &[contour::EdgeLayout],
+    ) -> Result<LabelledStrip, DetError> {
         let region = Region::strip(hot_spots, self.sigma_range.0, self.sigma_range.1)?;
         let shared: Vec<contour::EdgeQuadrature> = self.last_top.take().into_iter().collect();
         let reuse = contour::ContourReuse { shared: &shared, layouts };
@@ -161,23 +248,9 @@ impl<'a> StripSolver<'a> {
         let layouts = edges.iter().map(contour::EdgeQuadrature::layout).collect();
         // Edge::ALL order: bottom, right, top, left.
         self.last_top = (edges.len() == 4).then(|| edges.swap_remove(2));
-        let matrix = self.matrix;
-        let modes: Vec<ComplexMode> = set.roots.iter().map(|&s| ComplexMode::at(matrix, s)).collect();
-        let branches = classify(matrix, &set.roots, &modes);
-        let roots = set
-            .roots
-            .iter()
-            .zip(modes)
-            .zip(branches)
-            .map(|((&s, mode), branch)| StripRoot {
-                s,
-                growth_per_s: matrix.growth_per_s(s),
-                frequency_hz: matrix.frequency_hz(s),
-                branch,
-                mode,
-            })
-            .collect();
-        Ok(StripSolution {
+        let branches = classify(self.matrix, &set.roots);
+        let roots = set.roots.iter().zip(branches).map(|(&s, branch)| LabelledRoot { s, branch }).collect();
+        Ok(LabelledStrip {
             hot_spots,
             region,
             count: set.count,

@@ -277,6 +277,18 @@ impl CharacteristicMatrix {
         Evaluation { log_derivative: log_ratio(df, f), ln_det }
     }
 
+    /// ln|det A(s)| (−∞ at an exact zero) and (det A)'/det A: the real part
+    /// of [`Self::evaluate`]'s ln det A, without its phase.
+    pub fn ln_abs_and_log_derivative(&self, s: Complex64) -> (f64, Complex64) {
+        let (f, df, ln_scale) = self.scaled_det(s);
+        let ln_abs = if f == Complex64::default() {
+            f64::NEG_INFINITY
+        } else {
+            crate::newton::ln_modulus(f) + 2.0 * ln_scale
+        };
+        (ln_abs, log_ratio(df, f))
+    }
+
     /// The logarithmic derivative alone, without forming ln det A: the
     /// integrand of the argument principle.
     pub fn log_derivative(&self, s: Complex64) -> Complex64 {
@@ -478,6 +490,18 @@ impl CharacteristicMatrix {
         (x, ratio)
     }
 
+    /// Phase of the outer face's expansion relative to the inner one's,
+    /// ∠(uₒ/uᵢ) of the null vector of A at a root s, degrees in (−180, 180]:
+    /// what tells the anti-phase thermal root from the in-phase one. From
+    /// the closed form's factors (docs/model.md §5), without the null
+    /// vector; equal to [`crate::ComplexMode::u_phase_deg`] at a root to
+    /// round-off. Meaningless away from a root, and NaN where the faces do
+    /// not couple.
+    pub fn face_phase_deg(&self, s: Complex64) -> f64 {
+        let (e, scale) = self.scaled_delay(s);
+        self.polynomials.face_ratio(s, e, scale.inv_scale).arg().to_degrees()
+    }
+
     /// The thermal loop factors d_i = 1 − βe^{−2πs}(1 + αv·Ki) and
     /// d_o = 1 − βe^{−2πs}(1 + αv·Ko), dimensionless: zero at the roots of the
     /// uncoupled thermal delay equation, and small at the thermal roots of
@@ -552,6 +576,45 @@ mod tests {
                 assert!(dphase.min(TAU - dphase) < 1e-9, "{s}");
             }
         }
+    }
+
+    /// The face phase from the closed form equals the null vector's at the
+    /// roots of strips with the paper's, asymmetric, strongly coupled and
+    /// stiff parameters, thermal and mechanical roots alike.
+    #[test]
+    fn face_phases_equal_the_null_vectors() {
+        let mut asym = MechanicalParams::paper();
+        asym.ki = 6.43e6;
+        asym.ko = 8.74e6;
+        asym.ci = 143.6;
+        asym.co = 50.0;
+        let mut coupled = asym;
+        coupled.v *= 14.03;
+        let mut stiff = MechanicalParams::paper();
+        for k in [&mut stiff.k1, &mut stiff.k2, &mut stiff.k3, &mut stiff.ki, &mut stiff.ko] {
+            *k *= 1000.0;
+        }
+        let rates = ThermalRates { alpha: 1.00002, beta: 0.99997 };
+        let mut compared = 0;
+        for params in [MechanicalParams::paper(), asym, coupled, stiff] {
+            for (speed, n) in [(12.5, 3), (41.39, 10), (85.58, 15), (99.0, 28)] {
+                let m = CharacteristicMatrix::new(&params, speed, rates).unwrap();
+                let strip =
+                    crate::solve_strip(&m, n, (-0.5, 0.5), &[], &crate::RootOptions::default()).unwrap();
+                for root in &strip.roots {
+                    let want = root.mode.u_phase_deg();
+                    let got = m.face_phase_deg(root.s);
+                    let off = (got - want).rem_euclid(360.0);
+                    assert!(
+                        off.min(360.0 - off) < 1e-6,
+                        "{params:?} {speed} Hz N {n} at {}: {got} vs {want}",
+                        root.s
+                    );
+                    compared += 1;
+                }
+            }
+        }
+        assert!(compared >= 30, "{compared} roots");
     }
 
     /// The expanded polynomials agree with the adjugate form they come from,

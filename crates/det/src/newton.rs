@@ -24,6 +24,13 @@ pub trait LogDerivative {
             *value = self.log_derivative(s);
         }
     }
+
+    /// ln|f(s)| (−∞ at an exact zero) and f'(s)/f(s): what [`newton`]
+    /// needs, without the phase of ln f (an arctangent per evaluation).
+    fn ln_abs_and_log_derivative(&self, s: Complex64) -> (f64, Complex64) {
+        let eval = self.evaluate(s);
+        (eval.ln_det.re, eval.log_derivative)
+    }
 }
 
 impl LogDerivative for crate::CharacteristicMatrix {
@@ -37,6 +44,10 @@ impl LogDerivative for crate::CharacteristicMatrix {
 
     fn segment_log_derivatives(&self, mid: Complex64, half: Complex64, out: &mut [Complex64; SEGMENT_NODES]) {
         crate::CharacteristicMatrix::segment_log_derivatives(self, mid, half, out)
+    }
+
+    fn ln_abs_and_log_derivative(&self, s: Complex64) -> (f64, Complex64) {
+        crate::CharacteristicMatrix::ln_abs_and_log_derivative(self, s)
     }
 }
 
@@ -109,21 +120,24 @@ impl NewtonResult {
 /// |z|, by √(re² + im²) where that neither overflows nor underflows, else
 /// by `hypot`: the same value within an ulp, at a fraction of the cost of
 /// the run's most frequent transcendental.
-fn modulus(z: Complex64) -> f64 {
+pub(crate) fn modulus(z: Complex64) -> f64 {
     let square = z.norm_sqr();
     if square.is_normal() { square.sqrt() } else { z.norm() }
 }
 
 /// ln|z| (see [`modulus`]).
-fn ln_modulus(z: Complex64) -> f64 {
+pub(crate) fn ln_modulus(z: Complex64) -> f64 {
     let square = z.norm_sqr();
     if square.is_normal() { 0.5 * square.ln() } else { z.norm().ln() }
 }
 
 /// Deflated logarithmic derivative f'/f − Σ 1/(s − r_j) and deflated ln|f|.
-fn deflated(eval: Evaluation, s: Complex64, known: &[Complex64]) -> (Complex64, f64) {
-    let mut log_derivative = eval.log_derivative;
-    let mut ln_abs = eval.ln_det.re;
+fn deflated(
+    (ln_abs, log_derivative): (f64, Complex64),
+    s: Complex64,
+    known: &[Complex64],
+) -> (Complex64, f64) {
+    let (mut log_derivative, mut ln_abs) = (log_derivative, ln_abs);
     for &r in known {
         let d = s - r;
         log_derivative -= d.inv();
@@ -146,7 +160,7 @@ pub fn newton<F: LogDerivative + ?Sized>(
     options: &NewtonOptions,
 ) -> NewtonResult {
     let mut s = start;
-    let mut eval = f.evaluate(s);
+    let mut eval = f.ln_abs_and_log_derivative(s);
     let mut evaluations = 1;
     let mut previous_step = f64::INFINITY;
     let result = |root, termination, iterations, evaluations, last_step| NewtonResult {
@@ -157,7 +171,7 @@ pub fn newton<F: LogDerivative + ?Sized>(
         last_step,
     };
     for iteration in 0..options.max_iterations {
-        if eval.is_exact_root() && known.iter().all(|&r| r != s) {
+        if eval.0 == f64::NEG_INFINITY && known.iter().all(|&r| r != s) {
             return result(s, Termination::Converged, iteration, evaluations, 0.0);
         }
         let (log_derivative, ln_abs) = deflated(eval, s, known);
@@ -172,18 +186,18 @@ pub fn newton<F: LogDerivative + ?Sized>(
             step *= options.max_step / full_length;
         }
         let mut next = s - step;
-        let mut next_eval = f.evaluate(next);
+        let mut next_eval = f.ln_abs_and_log_derivative(next);
         evaluations += 1;
         for _ in 0..options.max_backtracks {
             let (_, next_ln_abs) = deflated(next_eval, next, known);
             // Accept any decrease of |g|, and NaN-free increases below the
             // round-off level of ln|g|.
-            if next_ln_abs <= ln_abs + 1e-12 || next_eval.is_exact_root() {
+            if next_ln_abs <= ln_abs + 1e-12 || next_eval.0 == f64::NEG_INFINITY {
                 break;
             }
             step *= 0.5;
             next = s - step;
-            next_eval = f.evaluate(next);
+            next_eval = f.ln_abs_and_log_derivative(next);
             evaluations += 1;
         }
         let length = modulus(step);

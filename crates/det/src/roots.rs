@@ -439,15 +439,23 @@ fn polynomial_roots(c: &[Complex64]) -> Option<Vec<Complex64>> {
     }
 }
 
+/// Whether the power sums of `roots` (as many as `ints.count`, at most
+/// [`MAX_MOMENT`]) equal the moments.
 fn power_sums_match(ints: &ContourIntegrals, roots: &[Complex64], tolerance: f64) -> bool {
-    let zetas: Vec<Complex64> = roots.iter().map(|&r| ints.normalise(r)).collect();
-    let mut powers = zetas.clone();
+    let mut zetas = [Complex64::default(); MAX_MOMENT];
+    let Some(zetas) = zetas.get_mut(..roots.len()) else { return false };
+    for (zeta, &r) in zetas.iter_mut().zip(roots) {
+        *zeta = ints.normalise(r);
+    }
+    let mut powers = [Complex64::default(); MAX_MOMENT];
+    let powers = &mut powers[..roots.len()];
+    powers.copy_from_slice(zetas);
     for k in 1..=ints.count.min(MAX_MOMENT) {
         let sum: Complex64 = powers.iter().sum();
         if (sum - ints.moments[k]).norm() > tolerance + ints.error {
             return false;
         }
-        for (p, z) in powers.iter_mut().zip(&zetas) {
+        for (p, z) in powers.iter_mut().zip(zetas.iter()) {
             *p *= z;
         }
     }

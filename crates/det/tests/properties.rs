@@ -5,8 +5,7 @@ mod common;
 
 use common::winding_number;
 use judder_det::{
-    CharacteristicMatrix, ComplexMode, DEFAULT_SIGMA_RANGE, Region, RootOptions, continued_labels,
-    find_roots, solve_strip,
+    CharacteristicMatrix, DEFAULT_SIGMA_RANGE, Region, RootOptions, continued_labels, find_roots, solve_strip,
 };
 use judder_model::{MechanicalParams, ThermalRates};
 use num_complex::Complex64;
@@ -113,9 +112,8 @@ proptest! {
         let strip = solve_strip(&m, n, DEFAULT_SIGMA_RANGE, &[], &RootOptions::default()).unwrap();
         prop_assert!(strip.certified());
         let roots: Vec<Complex64> = strip.roots.iter().map(|r| r.s).collect();
-        let modes: Vec<ComplexMode> = strip.roots.iter().map(|r| r.mode).collect();
         let labels: Vec<_> = strip.roots.iter().map(|r| r.branch).collect();
         // Followed until the coupling is 1e-4 (the fast path reads at 0.02).
-        prop_assert_eq!(continued_labels(&m, &roots, &modes, 1e-4), labels, "{:?}", strip.roots);
+        prop_assert_eq!(continued_labels(&m, &roots, 1e-4), labels, "{:?}", strip.roots);
     }
 }

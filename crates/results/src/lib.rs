@@ -79,7 +79,7 @@ pub use sweep::{
     BANDS_JSON, Band, BandStats, BandsFile, CRITICAL_SPEEDS_CSV, Cell, CellRoot, Checkpoint, Counts,
     CriticalSpeedRow, GROWTH_MAP_CSV, Interval, NaturalModeDoc, PEAKS_CSV, Peak, PeakRow, RATES_CSV,
     RIGHTMOST, ROOTS_CSV, RateRow, RatesSpec, RootRow, RunInfo, SUMMARY_JSON, Summary, SweepInfo, UnitResult,
-    WorkStats,
+    WorkStats, root_rows_block,
 };
 pub use table::{Row, read_csv, rows_block, write_csv, write_rows};
 pub use thermal::{

@@ -53,6 +53,53 @@ impl Row for RootRow {
         &["speed_hz", "hot_spots", "branch", "sigma", "im", "growth_per_s", "frequency_hz", "certified"];
 }
 
+impl RootRow {
+    /// Appends the row as one CSV record with its newline, byte for byte as
+    /// the csv crate writes it through serde ([`crate::rows_block`]): no
+    /// field of a root row needs quoting.
+    pub fn append_record(&self, out: &mut Vec<u8>) {
+        let mut number = ryu::Buffer::new();
+        let mut float = |out: &mut Vec<u8>, x: f64| {
+            out.extend_from_slice(crate::format::write_shortest(x, &mut number).as_bytes());
+            out.push(b',');
+        };
+        float(out, self.speed_hz);
+        out.extend_from_slice(itoa_u32(self.hot_spots, &mut [0; 10]));
+        out.push(b',');
+        out.extend_from_slice(self.branch.name().as_bytes());
+        out.push(b',');
+        float(out, self.sigma);
+        float(out, self.im);
+        float(out, self.growth_per_s);
+        float(out, self.frequency_hz);
+        out.extend_from_slice(if self.certified { b"true\n" } else { b"false\n" });
+    }
+}
+
+/// The decimal digits of `n`, written into the end of `buffer`.
+fn itoa_u32(mut n: u32, buffer: &mut [u8; 10]) -> &[u8] {
+    let mut start = buffer.len();
+    loop {
+        start -= 1;
+        buffer[start] = b'0' + (n % 10) as u8;
+        n /= 10;
+        if n == 0 {
+            return &buffer[start..];
+        }
+    }
+}
+
+/// `rows` as a block of roots.csv (no header), as [`crate::rows_block`]
+/// writes them, about three times faster ([`RootRow::append_record`]).
+pub fn root_rows_block(rows: &[RootRow]) -> Vec<u8> {
+    // A row is 60 to 110 bytes.
+    let mut out = Vec::with_capacity(rows.len() * 112);
+    for row in rows {
+        row.append_record(&mut out);
+    }
+    out
+}
+
 /// One row of rates.csv: α and β of the Section 2 thermal model at one
 /// grid speed (thermal-rates mode).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -613,5 +660,50 @@ mod tests {
             assert!(back.intact());
             assert_eq!(back, checkpoint);
         }
+    }
+
+    /// Hand-formatted root rows are byte for byte the csv crate's, over
+    /// every branch, both certificates, and numbers from 1e-300 to 1e300
+    /// of both signs, whole and not, down to zero and the largest u32.
+    #[test]
+    fn root_records_equal_the_csv_crates() {
+        let numbers = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            10.0,
+            100.0,
+            0.01,
+            41.39,
+            -3.2e-5,
+            1.5e-5,
+            2.5e-4,
+            1e-300,
+            -7.7e300,
+            1e16,
+            1.2345678901234567e15,
+            123456.789,
+            -0.18874553345,
+            f64::MIN_POSITIVE,
+            f64::MAX,
+        ];
+        let mut rows = Vec::new();
+        for (k, &x) in numbers.iter().enumerate() {
+            for (b, &branch) in Branch::ALL.iter().enumerate() {
+                let y = numbers[(k + b + 1) % numbers.len()];
+                rows.push(RootRow {
+                    speed_hz: y.abs(),
+                    hot_spots: [0, 1, 9, 10, 30, 99_999, u32::MAX][(k + b) % 7],
+                    branch,
+                    sigma: x,
+                    im: y,
+                    growth_per_s: -x * 3.0,
+                    frequency_hz: y / 7.0,
+                    certified: (k + b) % 2 == 0,
+                });
+            }
+        }
+        assert_eq!(String::from_utf8(root_rows_block(&rows)), String::from_utf8(crate::rows_block(&rows)));
     }
 }

@@ -20,7 +20,7 @@
 use std::f64::consts::TAU;
 
 use judder_det::{
-    Branch, NotDifferentiable, Parameter, SpeedLine, StripSolution, level_speed_derivatives, peak_derivatives,
+    Branch, LabelledStrip, NotDifferentiable, Parameter, SpeedLine, level_speed_derivatives, peak_derivatives,
 };
 use judder_model::ThermalRates;
 use judder_results::{
@@ -81,7 +81,7 @@ impl SeriesKind {
     }
 
     /// The series' root in a certified strip solution.
-    pub fn pick_solution(self, strip: &StripSolution) -> Option<Complex64> {
+    pub fn pick_solution(self, strip: &LabelledStrip) -> Option<Complex64> {
         match self {
             SeriesKind::Labelled(branch) => strip.branch(branch).map(|r| r.s),
             SeriesKind::Rightmost => strip.rightmost().map(|r| r.s),

@@ -7,8 +7,7 @@
 
 use judder_det::contour::EdgeLayout;
 use judder_det::{
-    Branch, Certificate, CharacteristicMatrix, RootOptions, SolveStats, StripSolution, StripSolver,
-    solve_strip,
+    Branch, Certificate, CharacteristicMatrix, LabelledStrip, RootOptions, SolveStats, StripSolver,
 };
 use judder_model::ThermalRates;
 use judder_results::{Cell, CellRoot, UnitResult, WorkStats};
@@ -32,16 +31,18 @@ pub fn matrix_at(def: &SweepDefinition, speed_hz: f64, rates: ThermalRates) -> C
         .expect("a SweepDefinition holds validated parameters, positive speeds and valid rates")
 }
 
-/// Solves one strip at one speed with optional hints, as `judder roots` does.
+/// Solves one strip at one speed with optional hints, as `judder roots` does
+/// but without the complex modes (labels and roots only).
 pub fn solve_cell(
     def: &SweepDefinition,
     speed_hz: f64,
     rates: ThermalRates,
     hot_spots: u32,
     hints: &[Complex64],
-) -> StripSolution {
+) -> LabelledStrip {
     let matrix = matrix_at(def, speed_hz, rates);
-    solve_strip(&matrix, hot_spots, def.sigma_range(), hints, &RootOptions::default())
+    StripSolver::new(&matrix, def.sigma_range(), &RootOptions::default())
+        .solve_labelled_from(hot_spots, hints, &[])
         .expect("a SweepDefinition holds hot-spot numbers in range and a valid σ range")
 }
 
@@ -247,7 +248,8 @@ fn add_solve(stats: &mut WorkStats, s: &SolveStats) {
 /// edge ([`StripSolver`]); each strip's thermal roots are predicted from its
 /// two previous speeds (linear extrapolation) and passed as Newton seeds,
 /// and its contour's quadrature starts from the division of its edges at
-/// the previous speed ([`StripSolver::solve_from`]).
+/// the previous speed ([`StripSolver::solve_labelled_from`]; a sweep keeps
+/// roots and labels, not modes).
 pub fn compute_unit(map: &MapPlan, unit: UnitId) -> Result<UnitResult, SweepError> {
     let def = map.def();
     let speed_indices = map.unit_speeds(unit.index);
@@ -267,7 +269,7 @@ pub fn compute_unit(map: &MapPlan, unit: UnitId) -> Result<UnitResult, SweepErro
             let hints: Vec<Complex64> =
                 [predict(anti, speed), predict(inphase, speed)].into_iter().flatten().collect();
             let solution = solver
-                .solve_from(n, &hints, &layouts[strip])
+                .solve_labelled_from(n, &hints, &layouts[strip])
                 .expect("a SweepDefinition holds hot-spot numbers in range");
             let get = |b| solution.branch(b).map(|r| r.s);
             let (a, i) = (get(Branch::AntiPhase), get(Branch::InPhase));

@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use judder_model::Branch;
-use judder_results::{Checkpoint, RootRow, UnitResult, rows_block};
+use judder_results::{Checkpoint, RootRow, UnitResult, root_rows_block};
 
 use crate::SweepError;
 use crate::plan::{Plan, UnitId};
@@ -326,7 +326,7 @@ impl Store {
 /// consecutive speeds, so its rows are one contiguous block of the file.
 pub fn unit_rows(plan: &Plan, unit: UnitId, result: &UnitResult) -> (Vec<u8>, u64) {
     let rows = unit_root_rows(plan, unit, result);
-    (rows_block(&rows), rows.len() as u64)
+    (root_rows_block(&rows), rows.len() as u64)
 }
 
 /// The rows of [`unit_rows`] as structs (for roots.parquet).
