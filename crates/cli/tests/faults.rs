@@ -53,6 +53,28 @@ fn spawn(args: &[&str]) -> Child {
         .unwrap()
 }
 
+/// Runs `judder args`, which must succeed writing into `dir`, and returns
+/// how long it ran on after roots.csv appeared there: its last steps (the
+/// other renames, the manifest, removing the checkpoints). Zero when the run
+/// ended within one poll of the rename.
+fn run_time_after_roots(args: &[&str], dir: &Path) -> Duration {
+    let started = Instant::now();
+    let mut child = spawn(args);
+    let mut renamed_at: Option<Instant> = None;
+    loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            let stderr = child.wait_with_output().unwrap().stderr;
+            assert!(status.success(), "{args:?}: {}", String::from_utf8_lossy(&stderr));
+            return renamed_at.map_or(Duration::ZERO, |t| t.elapsed());
+        }
+        if renamed_at.is_none() && dir.join("roots.csv").exists() {
+            renamed_at = Some(Instant::now());
+        }
+        assert!(started.elapsed() < HANG, "{args:?} did not finish");
+        std::thread::sleep(POLL);
+    }
+}
+
 /// How a run is stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Signal {
@@ -342,8 +364,9 @@ enum Target {
     },
     /// This long after roots.csv's temporary file appeared.
     WritingRoots(Duration),
-    /// This long after roots.csv was renamed into place (the band analysis,
-    /// bands.json, summary.json, the manifest, removing the checkpoints).
+    /// This long after roots.csv was renamed into place (the other
+    /// renames, the manifest, removing the checkpoints; the band analysis
+    /// comes before).
     AfterRoots(Duration),
 }
 
@@ -426,7 +449,8 @@ fn kill_and_resume_loop_ends_with_the_reference_bytes() {
     let tmp = tempfile::tempdir().unwrap();
     let sweep = write(tmp.path(), "loop.json", LOOP);
     let reference_dir = tmp.path().join("reference");
-    ok(&["sweep", &sweep, "--out", s(&reference_dir), "--quiet"]);
+    let after_roots =
+        run_time_after_roots(&["sweep", &sweep, "--out", s(&reference_dir), "--quiet"], &reference_dir);
     let reference = Finished::read(&reference_dir);
     let summary: serde_json::Value = serde_json::from_str(&read(&reference_dir, "summary.json")).unwrap();
     let write_s = common::number(&summary, "/run/write_s");
@@ -468,7 +492,7 @@ fn kill_and_resume_loop_ends_with_the_reference_bytes() {
             1 if restart => Target::Units { more: 1 + rng.below(LOOP_UNITS - 1), restart },
             1 => Target::Units { more: 1 + rng.below(remaining - 1), restart },
             2 => Target::WritingRoots(Duration::from_secs_f64(rng.unit() * 0.5 * (write_s - bands_s))),
-            _ => Target::AfterRoots(Duration::from_secs_f64(rng.unit() * 0.5 * bands_s)),
+            _ => Target::AfterRoots(after_roots.mul_f64(0.5 * rng.unit())),
         };
         let mode = match (restart, resume) {
             (true, _) => Some("--restart"),

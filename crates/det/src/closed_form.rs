@@ -28,6 +28,8 @@ use std::f64::consts::TAU;
 use judder_model::{MechanicalParams, ThermalRates};
 use num_complex::Complex64;
 
+use crate::contour::SEGMENT_NODES;
+
 /// Coefficients of a real polynomial of degree ≤ 6, lowest power first.
 type Sextic = [f64; 7];
 
@@ -213,5 +215,334 @@ impl DetPolynomials {
         let inner_loss = (size(inner_left) + size(inner_right)) * size(outer);
         let outer_loss = (size(outer_left) + size(outer_right)) * size(inner);
         if inner_loss <= outer_loss { inner / ex } else { ex / outer }
+    }
+}
+
+/// [`SEGMENT_NODES`] rounded up to a whole number of vectors for every lane
+/// count pulp dispatches to (1, 4 or 8 f64 lanes); the extra lanes repeat
+/// node 0 and are discarded.
+const PADDED_NODES: usize = 24;
+
+/// The real and imaginary parts of the padded nodes, one plane each.
+#[derive(Clone, Copy)]
+struct Planes {
+    re: [f64; PADDED_NODES],
+    im: [f64; PADDED_NODES],
+}
+
+impl Planes {
+    fn zero() -> Self {
+        Self { re: [0.0; PADDED_NODES], im: [0.0; PADDED_NODES] }
+    }
+
+    fn padded(values: &[Complex64; SEGMENT_NODES]) -> Self {
+        let mut planes = Self { re: [values[0].re; PADDED_NODES], im: [values[0].im; PADDED_NODES] };
+        for (j, z) in values.iter().enumerate() {
+            planes.re[j] = z.re;
+            planes.im[j] = z.im;
+        }
+        planes
+    }
+}
+
+/// The points of one quadrature segment as
+/// [`DetPolynomials::log_derivatives_at`] takes them: per node s, the scaled
+/// delay factor ê and u = 1/c (as for [`DetPolynomials::at`]), in planes.
+#[derive(Clone, Copy)]
+pub(crate) struct SegmentPoints {
+    s: Planes,
+    e: Planes,
+    u: [f64; PADDED_NODES],
+}
+
+impl SegmentPoints {
+    /// The points s = `nodes`, with ê = 0 and u = 1 until [`Self::set_delay`].
+    pub(crate) fn new(nodes: &[Complex64; SEGMENT_NODES]) -> Self {
+        Self { s: Planes::padded(nodes), e: Planes::zero(), u: [1.0; PADDED_NODES] }
+    }
+
+    /// Sets ê and u of node `j`.
+    #[inline(always)]
+    pub(crate) fn set_delay(&mut self, j: usize, e: Complex64, u: f64) {
+        self.e.re[j] = e.re;
+        self.e.im[j] = e.im;
+        self.u[j] = u;
+    }
+
+    /// Repeats node 0 in the padding lanes.
+    fn pad(&mut self) {
+        for j in SEGMENT_NODES..PADDED_NODES {
+            self.set_delay(j, Complex64::new(self.e.re[0], self.e.im[0]), self.u[0]);
+        }
+    }
+}
+
+impl DetPolynomials {
+    /// (det A)'/det A at the nodes of one quadrature segment, infinite
+    /// where det A is exactly zero. The nodes go through packed vectors of
+    /// whatever width the CPU offers (pulp's run-time dispatch), but each
+    /// lane does [`Self::at`]'s operations in its order and without fused
+    /// multiply-adds, so the bits are those of the one-by-one evaluation on
+    /// every machine.
+    pub(crate) fn log_derivatives_at(
+        &self,
+        points: &mut SegmentPoints,
+        out: &mut [Complex64; SEGMENT_NODES],
+    ) {
+        let mut kernel = SegmentKernel::new(self, points);
+        pulp::Arch::new().dispatch(&mut kernel);
+        kernel.write_log_derivatives(out);
+    }
+}
+
+/// Inputs and outputs of [`DetPolynomials::log_derivatives_at`], in planes.
+struct SegmentKernel<'a> {
+    polynomials: &'a DetPolynomials,
+    points: &'a SegmentPoints,
+    /// (det A)'/det A per node, infinite where det A is zero.
+    ratio: Planes,
+}
+
+impl<'a> SegmentKernel<'a> {
+    fn new(polynomials: &'a DetPolynomials, points: &'a mut SegmentPoints) -> Self {
+        points.pad();
+        Self { polynomials, points, ratio: Planes::zero() }
+    }
+
+    fn write_log_derivatives(&self, out: &mut [Complex64; SEGMENT_NODES]) {
+        for ((value, re), im) in out.iter_mut().zip(&self.ratio.re).zip(&self.ratio.im) {
+            *value = Complex64::new(*re, *im);
+        }
+    }
+}
+
+/// Packed complex numbers: `re` and `im` hold one node per lane.
+#[derive(Clone, Copy)]
+struct Packed<V> {
+    re: V,
+    im: V,
+}
+
+/// num-complex's arithmetic, operation for operation, on [`Packed`] lanes.
+#[derive(Clone, Copy)]
+struct Lanes<S: pulp::Simd>(S);
+
+impl<S: pulp::Simd> Lanes<S> {
+    #[inline(always)]
+    fn splat(self, x: f64) -> S::f64s {
+        self.0.splat_f64s(x)
+    }
+
+    #[inline(always)]
+    fn add(self, a: Packed<S::f64s>, b: Packed<S::f64s>) -> Packed<S::f64s> {
+        Packed { re: self.0.add_f64s(a.re, b.re), im: self.0.add_f64s(a.im, b.im) }
+    }
+
+    #[inline(always)]
+    fn sub(self, a: Packed<S::f64s>, b: Packed<S::f64s>) -> Packed<S::f64s> {
+        Packed { re: self.0.sub_f64s(a.re, b.re), im: self.0.sub_f64s(a.im, b.im) }
+    }
+
+    #[inline(always)]
+    fn mul(self, a: Packed<S::f64s>, b: Packed<S::f64s>) -> Packed<S::f64s> {
+        let simd = self.0;
+        Packed {
+            re: simd.sub_f64s(simd.mul_f64s(a.re, b.re), simd.mul_f64s(a.im, b.im)),
+            im: simd.add_f64s(simd.mul_f64s(a.re, b.im), simd.mul_f64s(a.im, b.re)),
+        }
+    }
+
+    /// a·x for real x.
+    #[inline(always)]
+    fn scale(self, a: Packed<S::f64s>, x: f64) -> Packed<S::f64s> {
+        let x = self.splat(x);
+        Packed { re: self.0.mul_f64s(a.re, x), im: self.0.mul_f64s(a.im, x) }
+    }
+
+    /// a + x for real x.
+    #[inline(always)]
+    fn add_real(self, a: Packed<S::f64s>, x: f64) -> Packed<S::f64s> {
+        Packed { re: self.0.add_f64s(a.re, self.splat(x)), im: a.im }
+    }
+
+    /// a − x for real x.
+    #[inline(always)]
+    fn sub_real(self, a: Packed<S::f64s>, x: f64) -> Packed<S::f64s> {
+        Packed { re: self.0.sub_f64s(a.re, self.splat(x)), im: a.im }
+    }
+
+    /// x − a for real x (num-complex: x − re, 0 − im).
+    #[inline(always)]
+    fn real_sub(self, x: S::f64s, a: Packed<S::f64s>) -> Packed<S::f64s> {
+        Packed { re: self.0.sub_f64s(x, a.re), im: self.0.sub_f64s(self.splat(0.0), a.im) }
+    }
+
+    /// a/b (num-complex: by |b|², no scaling).
+    #[inline(always)]
+    fn div(self, a: Packed<S::f64s>, b: Packed<S::f64s>) -> Packed<S::f64s> {
+        let simd = self.0;
+        let norm_sqr = simd.add_f64s(simd.mul_f64s(b.re, b.re), simd.mul_f64s(b.im, b.im));
+        let re = simd.add_f64s(simd.mul_f64s(a.re, b.re), simd.mul_f64s(a.im, b.im));
+        let im = simd.sub_f64s(simd.mul_f64s(a.im, b.re), simd.mul_f64s(a.re, b.im));
+        Packed { re: simd.div_f64s(re, norm_sqr), im: simd.div_f64s(im, norm_sqr) }
+    }
+
+    /// Σ cₖ·powersₖ, as [`WithDerivative::at`] sums it.
+    #[inline(always)]
+    fn dot(self, coefficients: &[f64], powers: &[Packed<S::f64s>; 7]) -> Packed<S::f64s> {
+        let simd = self.0;
+        let (mut re, mut im) = (self.splat(0.0), self.splat(0.0));
+        for (c, p) in coefficients.iter().zip(powers) {
+            let c = self.splat(*c);
+            re = simd.add_f64s(re, simd.mul_f64s(c, p.re));
+            im = simd.add_f64s(im, simd.mul_f64s(c, p.im));
+        }
+        Packed { re, im }
+    }
+}
+
+impl pulp::WithSimd for &mut SegmentKernel<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, simd: S) {
+        let lanes = Lanes(simd);
+        let poly = self.polynomials;
+        let points = self.points;
+        let (s_re, _) = S::as_simd_f64s(&points.s.re);
+        let (s_im, _) = S::as_simd_f64s(&points.s.im);
+        let (e_re, _) = S::as_simd_f64s(&points.e.re);
+        let (e_im, _) = S::as_simd_f64s(&points.e.im);
+        let (u, _) = S::as_simd_f64s(&points.u);
+        let (ratio_re, _) = S::as_mut_simd_f64s(&mut self.ratio.re);
+        let (ratio_im, _) = S::as_mut_simd_f64s(&mut self.ratio.im);
+        // Whole vectors covering the nodes (the scalar fallback skips the padding).
+        for k in 0..SEGMENT_NODES.div_ceil(S::F64_LANES) {
+            let s = Packed { re: s_re[k], im: s_im[k] };
+            let e = Packed { re: e_re[k], im: e_im[k] };
+            let s2 = lanes.mul(s, s);
+            let s3 = lanes.mul(s2, s);
+            let s4 = lanes.mul(s2, s2);
+            let one = Packed { re: lanes.splat(1.0), im: lanes.splat(0.0) };
+            let powers = [one, s, s2, s3, s4, lanes.mul(s4, s), lanes.mul(s3, s3)];
+            let value_and_derivative = |polynomial: &WithDerivative| {
+                (lanes.dot(&polynomial.value, &powers), lanes.dot(&polynomial.derivative, &powers))
+            };
+            let (delta, ddelta) = value_and_derivative(&poly.delta);
+            let (a_i, da_i) = value_and_derivative(&poly.a_inner);
+            let (a_o, da_o) = value_and_derivative(&poly.a_outer);
+            let (b, db) = value_and_derivative(&poly.b);
+            let p_i = lanes.add_real(lanes.scale(s, poly.p_inner[1]), poly.p_inner[0]);
+            let p_o = lanes.add_real(lanes.scale(s, poly.p_outer[1]), poly.p_outer[0]);
+            let t_i = lanes.real_sub(u[k], lanes.mul(e, p_i));
+            let t_o = lanes.real_sub(u[k], lanes.mul(e, p_o));
+            let dt_i = lanes.mul(e, lanes.sub_real(lanes.scale(p_i, TAU), poly.p_inner[1]));
+            let dt_o = lanes.mul(e, lanes.sub_real(lanes.scale(p_o, TAU), poly.p_outer[1]));
+            let tt = lanes.mul(t_i, t_o);
+            let cross = lanes.add(lanes.mul(a_o, t_i), lanes.mul(a_i, t_o));
+            let dcross = lanes.add(
+                lanes.add(
+                    lanes.add(lanes.mul(lanes.sub(da_o, lanes.scale(a_o, TAU)), t_i), lanes.mul(a_o, dt_i)),
+                    lanes.mul(lanes.sub(da_i, lanes.scale(a_i, TAU)), t_o),
+                ),
+                lanes.mul(a_i, dt_o),
+            );
+            let e2 = lanes.mul(e, e);
+            let f = lanes.add(lanes.add(lanes.mul(delta, tt), lanes.mul(e, cross)), lanes.mul(e2, b));
+            let df = lanes.add(
+                lanes.add(
+                    lanes.add(
+                        lanes.mul(ddelta, tt),
+                        lanes.mul(delta, lanes.add(lanes.mul(dt_i, t_o), lanes.mul(t_i, dt_o))),
+                    ),
+                    lanes.mul(e, dcross),
+                ),
+                lanes.mul(e2, lanes.sub(db, lanes.scale(b, 2.0 * TAU))),
+            );
+            let ratio = lanes.div(df, f);
+            // f'/f is ∞ + 0i at an exact zero (as `log_ratio`), not NaN.
+            let zero = simd
+                .and_m64s(simd.equal_f64s(f.re, lanes.splat(0.0)), simd.equal_f64s(f.im, lanes.splat(0.0)));
+            ratio_re[k] = simd.select_f64s(zero, lanes.splat(f64::INFINITY), ratio.re);
+            ratio_im[k] = simd.select_f64s(zero, lanes.splat(0.0), ratio.im);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The polynomials at parameters with both faces loaded, and the nodes
+    /// of a tilted segment with their scaled delay factors, some with c > 1
+    /// (σ < ln β/2π).
+    fn segment() -> (DetPolynomials, [Complex64; SEGMENT_NODES], SegmentPoints) {
+        let m = MechanicalParams::paper();
+        let rates = ThermalRates { alpha: 1.2, beta: 0.95 };
+        let polynomials = DetPolynomials::new(&m, rates, TAU * 37.3);
+        let nodes = crate::contour::segment_nodes(Complex64::new(-0.01, 11.3), Complex64::new(0.2, 0.45));
+        let mut points = SegmentPoints::new(&nodes);
+        for (j, s) in nodes.iter().enumerate() {
+            let ln_magnitude = rates.beta.ln() - TAU * s.re;
+            let (magnitude, u) =
+                if ln_magnitude > 0.0 { (1.0, (-ln_magnitude).exp()) } else { (ln_magnitude.exp(), 1.0) };
+            points.set_delay(j, Complex64::from_polar(magnitude, -TAU * s.im), u);
+        }
+        let u = &points.u[..SEGMENT_NODES];
+        assert!(u.iter().any(|&u| u < 1.0) && u.contains(&1.0));
+        (polynomials, nodes, points)
+    }
+
+    #[test]
+    fn packed_lanes_give_the_bits_of_single_evaluations() {
+        let (polynomials, nodes, mut points) = segment();
+        let mut packed = [Complex64::default(); SEGMENT_NODES];
+        polynomials.log_derivatives_at(&mut points, &mut packed);
+        for (j, value) in packed.iter().enumerate() {
+            let e = Complex64::new(points.e.re[j], points.e.im[j]);
+            let (f, df) = polynomials.at(nodes[j], e, points.u[j]);
+            let single = df / f;
+            assert_eq!(value.re.to_bits(), single.re.to_bits(), "node {j}");
+            assert_eq!(value.im.to_bits(), single.im.to_bits(), "node {j}");
+        }
+    }
+
+    #[test]
+    fn every_instruction_set_gives_the_same_bits() {
+        let (polynomials, _, mut points) = segment();
+        let bits = |kernel: &SegmentKernel| {
+            kernel.ratio.re[..SEGMENT_NODES]
+                .iter()
+                .chain(&kernel.ratio.im[..SEGMENT_NODES])
+                .map(|x| x.to_bits())
+                .collect::<Vec<_>>()
+        };
+        let mut scalar = SegmentKernel::new(&polynomials, &mut points);
+        pulp::Simd::vectorize(pulp::Scalar, &mut scalar);
+        let scalar = bits(&scalar);
+        let mut dispatched = SegmentKernel::new(&polynomials, &mut points);
+        pulp::Arch::new().dispatch(&mut dispatched);
+        assert_eq!(scalar, bits(&dispatched));
+        #[cfg(target_arch = "x86_64")]
+        if let Some(v3) = pulp::x86::V3::try_new() {
+            let mut avx2 = SegmentKernel::new(&polynomials, &mut points);
+            pulp::Simd::vectorize(v3, &mut avx2);
+            assert_eq!(scalar, bits(&avx2));
+        }
+    }
+
+    #[test]
+    fn an_exact_zero_gives_an_infinite_log_derivative() {
+        let (polynomials, _, mut points) = segment();
+        let zero = WithDerivative { value: [0.0; 7], derivative: [0.0; 6] };
+        let vanishing = DetPolynomials { delta: zero, a_inner: zero, a_outer: zero, b: zero, ..polynomials };
+        let infinite = Complex64::new(f64::INFINITY, 0.0);
+        let mut out = [Complex64::default(); SEGMENT_NODES];
+        vanishing.log_derivatives_at(&mut points, &mut out);
+        assert!(out.iter().all(|z| *z == infinite));
+        let mut scalar = SegmentKernel::new(&vanishing, &mut points);
+        pulp::Simd::vectorize(pulp::Scalar, &mut scalar);
+        scalar.write_log_derivatives(&mut out);
+        assert!(out.iter().all(|z| *z == infinite));
     }
 }

@@ -76,12 +76,27 @@ pub struct LabelledRoot {
     pub branch: Branch,
 }
 
-/// All roots of the strip of one hot-spot number, labelled but without
-/// their complex modes ([`StripSolver::solve_labelled_from`]): the roots,
-/// certificate, statistics and layouts are those of the [`StripSolution`]
-/// of the same solve.
+/// A root as a [`Strip`] keeps it: [`StripRoot`] or [`LabelledRoot`].
+pub trait BranchRoot {
+    /// The family the root belongs to.
+    fn branch(&self) -> Branch;
+}
+
+impl BranchRoot for StripRoot {
+    fn branch(&self) -> Branch {
+        self.branch
+    }
+}
+
+impl BranchRoot for LabelledRoot {
+    fn branch(&self) -> Branch {
+        self.branch
+    }
+}
+
+/// All roots of the strip of one hot-spot number, each root as `R`.
 #[derive(Debug, Clone, PartialEq)]
-pub struct LabelledStrip {
+pub struct Strip<R> {
     /// Hot-spot number N.
     pub hot_spots: u32,
     /// The rectangle searched: σ range × [N − ½, N + ½).
@@ -92,29 +107,44 @@ pub struct LabelledStrip {
     /// Whether, and why not, the count is certified and all roots found.
     pub certificate: Certificate,
     /// Roots sorted by σ, largest first.
-    pub roots: Vec<LabelledRoot>,
+    pub roots: Vec<R>,
     /// Work done.
     pub stats: SolveStats,
-    /// As [`StripSolution::layouts`].
+    /// How the quadrature divided the four edges of the strip's contour,
+    /// in [`Edge::ALL`] order: the first division to try for the same
+    /// strip at a neighbouring speed ([`StripSolver::solve_from`]). Empty
+    /// when the contour had to be moved.
     pub layouts: Vec<contour::EdgeLayout>,
 }
 
-impl LabelledStrip {
+/// A strip's roots with their complex modes, growth rates and frequencies
+/// ([`solve_strip`], [`StripSolver::solve_from`]).
+pub type StripSolution = Strip<StripRoot>;
+
+/// A strip's roots labelled but without their complex modes
+/// ([`StripSolver::solve_labelled_from`]: what a sweep keeps); the roots,
+/// certificate, statistics and layouts are those of the [`StripSolution`]
+/// of the same solve.
+pub type LabelledStrip = Strip<LabelledRoot>;
+
+impl<R: BranchRoot> Strip<R> {
     /// Whether the count is certified and every counted root was found.
     pub fn certified(&self) -> bool {
         self.certificate.is_certified()
     }
 
     /// The root of the given branch, if the strip has one.
-    pub fn branch(&self, branch: Branch) -> Option<&LabelledRoot> {
-        self.roots.iter().find(|r| r.branch == branch)
+    pub fn branch(&self, branch: Branch) -> Option<&R> {
+        self.roots.iter().find(|r| r.branch() == branch)
     }
 
     /// The rightmost root (largest σ).
-    pub fn rightmost(&self) -> Option<&LabelledRoot> {
+    pub fn rightmost(&self) -> Option<&R> {
         self.roots.first()
     }
+}
 
+impl LabelledStrip {
     /// The same solution with the roots' complex modes, growth rates and
     /// frequencies at `matrix` (the matrix the strip was solved for).
     pub fn with_modes(self, matrix: &CharacteristicMatrix) -> StripSolution {
@@ -129,7 +159,7 @@ impl LabelledStrip {
                 mode: ComplexMode::at(matrix, s),
             })
             .collect();
-        StripSolution {
+        Strip {
             hot_spots: self.hot_spots,
             region: self.region,
             count: self.count,
@@ -138,46 +168,6 @@ impl LabelledStrip {
             stats: self.stats,
             layouts: self.layouts,
         }
-    }
-}
-
-/// All roots of the strip of one hot-spot number.
-#[derive(Debug, Clone, PartialEq)]
-pub struct StripSolution {
-    /// Hot-spot number N.
-    pub hot_spots: u32,
-    /// The rectangle searched: σ range × [N − ½, N + ½).
-    pub region: Region,
-    /// Roots in the region by the argument principle; None when no contour
-    /// could be integrated ([`RootSet::count`]).
-    pub count: Option<usize>,
-    /// Whether, and why not, the count is certified and all roots found.
-    pub certificate: Certificate,
-    /// Roots sorted by σ, largest first.
-    pub roots: Vec<StripRoot>,
-    /// Work done.
-    pub stats: SolveStats,
-    /// How the quadrature divided the four edges of the strip's contour,
-    /// in [`Edge::ALL`] order: the first division to try for the same
-    /// strip at a neighbouring speed ([`StripSolver::solve_from`]). Empty
-    /// when the contour had to be moved.
-    pub layouts: Vec<contour::EdgeLayout>,
-}
-
-impl StripSolution {
-    /// Whether the count is certified and every counted root was found.
-    pub fn certified(&self) -> bool {
-        self.certificate.is_certified()
-    }
-
-    /// The root of the given branch, if the strip has one.
-    pub fn branch(&self, branch: Branch) -> Option<&StripRoot> {
-        self.roots.iter().find(|r| r.branch == branch)
-    }
-
-    /// The rightmost root (largest σ).
-    pub fn rightmost(&self) -> Option<&StripRoot> {
-        self.roots.first()
     }
 }
 

@@ -7,7 +7,7 @@ use judder_model::{MechanicalParams, ThermalRates};
 use num_complex::Complex64;
 
 use crate::DetError;
-use crate::closed_form::DetPolynomials;
+use crate::closed_form::{DetPolynomials, SegmentPoints};
 use crate::contour::{SEGMENT_ABSCISSAE, SEGMENT_NODES, segment_nodes};
 use crate::lu::{self, Dense};
 
@@ -312,37 +312,34 @@ impl CharacteristicMatrix {
         out: &mut [Complex64; SEGMENT_NODES],
     ) {
         let nodes = segment_nodes(mid, half);
-        let mut delay = [Complex64::default(); SEGMENT_NODES];
-        let mut inv_scale = [1.0; SEGMENT_NODES];
+        let mut points = SegmentPoints::new(&nodes);
         if half.re == 0.0 {
             let (centre, DelayScale { inv_scale: u, .. }) = self.scaled_delay(mid);
             let turns = rotations(half.im.abs());
             // Im z = mid.im ∓ half.im·x_j: the phase −2π·Im z turns by ±2π·half.im·x_j.
             let turns = if half.im > 0.0 { turns } else { turns.map(|r| r.conj()) };
-            delay[0] = centre;
+            points.set_delay(0, centre, u);
             for (j, turn) in turns.iter().enumerate() {
-                delay[1 + 2 * j] = centre * turn;
-                delay[2 + 2 * j] = centre * turn.conj();
+                points.set_delay(1 + 2 * j, centre * turn, u);
+                points.set_delay(2 + 2 * j, centre * turn.conj(), u);
             }
-            inv_scale = [u; SEGMENT_NODES];
         } else if half.im == 0.0 {
             let (sin, cos) = (-TAU * mid.im).sin_cos();
-            for ((e, u), z) in delay.iter_mut().zip(&mut inv_scale).zip(&nodes) {
+            for (j, z) in nodes.iter().enumerate() {
                 let scale = self.delay_scale(z.re);
-                *e = Complex64::new(scale.magnitude * cos, scale.magnitude * sin);
-                *u = scale.inv_scale;
+                points.set_delay(
+                    j,
+                    Complex64::new(scale.magnitude * cos, scale.magnitude * sin),
+                    scale.inv_scale,
+                );
             }
         } else {
-            for ((e, u), z) in delay.iter_mut().zip(&mut inv_scale).zip(&nodes) {
-                let scale;
-                (*e, scale) = self.scaled_delay(*z);
-                *u = scale.inv_scale;
+            for (j, z) in nodes.iter().enumerate() {
+                let (e, scale) = self.scaled_delay(*z);
+                points.set_delay(j, e, scale.inv_scale);
             }
         }
-        for (((value, &s), &e), &u) in out.iter_mut().zip(&nodes).zip(&delay).zip(&inv_scale) {
-            let (f, df) = self.polynomials.at(s, e, u);
-            *value = log_ratio(df, f);
-        }
+        self.polynomials.log_derivatives_at(&mut points, out);
     }
 
     /// det A(s)/c² and its derivative d/ds (det A)/c², with c = max(1, β|e^{−2πs}|)

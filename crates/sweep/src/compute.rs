@@ -292,7 +292,6 @@ pub fn compute_unit(map: &MapPlan, unit: UnitId) -> Result<UnitResult, SweepErro
             stats.unstable_mechanical_cells +=
                 u64::from(solution.roots.iter().any(|r| r.branch == Branch::Mechanical && r.s.re > 0.0));
             add_solve(&mut stats, &solution.stats);
-            layouts[strip].clone_from(&solution.layouts);
             per_strip[strip].push(Cell {
                 speed_index: k as u32,
                 hot_spots: n,
@@ -303,6 +302,7 @@ pub fn compute_unit(map: &MapPlan, unit: UnitId) -> Result<UnitResult, SweepErro
                     .map(|r| CellRoot { sigma: r.s.re, im: r.s.im, branch: r.branch })
                     .collect(),
             });
+            layouts[strip] = solution.layouts;
         }
     }
     let rates = match def.rates() {
