@@ -31,7 +31,7 @@
 #                container of files (fuzz/src/container.rs)
 #   manifest     manifest.json: Manifest::read, verify_run, begin_run,
 #                finish_run
-#   checkpoint   Store::load + Store::rows on DIR/.partial/unit-000000.json
+#   checkpoint   Store::load + Store::rows on DIR/.partial/unit-000000.ckpt
 #                for two small plans (fixed and thermal rates)
 #   report       what plot and report do with a directory that reads: every
 #                chart (SVG, or PNG) and the HTML report (render_report);

@@ -182,7 +182,7 @@ fn main() {
         store.save(&plan, unit, &result, &rows, count).unwrap();
         let bytes = std::fs::read(store.checkpoint_path(0)).unwrap();
         assert!(store.load(&plan, unit).is_some(), "a saved checkpoint loads");
-        write(out, "checkpoint", &format!("plan-{i}.json"), &bytes);
+        write(out, "checkpoint", &format!("plan-{i}.ckpt"), &bytes);
         write(out, "checkpoint", &format!("plan-{i}-fixed-up"), &[&[0xFE][..], &bytes].concat());
         write(out, "checkpoint", &format!("structured-{i}"), &[STRUCTURED, i as u8]);
         store.remove().unwrap();

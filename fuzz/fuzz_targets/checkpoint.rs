@@ -1,12 +1,13 @@
 //! Sweep checkpoints: `Store::load(&plan, unit)` on the bytes of
-//! `DIR/.partial/unit-000000.json`, for two small fixed plans (fixed
+//! `DIR/.partial/unit-000000.ckpt`, for two small fixed plans (fixed
 //! rates: 40 and 41.39 Hz × N 9..=10; thermal rates: 30..31 Hz step 0.5 ×
 //! N 1..=2), then `Store::rows` of an accepted checkpoint (what a resumed
 //! or merged sweep does with it). Three input forms, by the first byte:
 //!
 //! - anything but 0xFE/0xFF: the file's bytes as they are, loaded against
-//!   both plans (the checksum turns nearly all away: this fuzzes the JSON);
-//! - 0xFE: the rest is parsed as a checkpoint, given each plan's
+//!   both plans (the checksum turns nearly all away: this fuzzes the
+//!   decoding of the binary format);
+//! - 0xFE: the rest is parsed as a checkpoint file, given each plan's
 //!   fingerprint and a recomputed checksum, written and loaded (mutations
 //!   of real checkpoints that reach the shape checks);
 //! - 0xFF: a unit generated for one plan (the first byte of the rest picks
@@ -25,7 +26,7 @@ use std::sync::OnceLock;
 use arbitrary::Unstructured;
 use judder_fuzz::{CHECKPOINT_PLANS as PLANS, clear_dir, scratch_dir};
 use judder_model::Branch;
-use judder_results::{Cell, CellRoot, Checkpoint, RootRow, UnitResult, WorkStats, sha256_hex};
+use judder_results::{Cell, CellRoot, Checkpoint, RootRow, UnitResult, WorkStats};
 use judder_sweep::{Plan, RatesSpec, Store, UnitId, parse_sweep};
 use libfuzzer_sys::fuzz_target;
 
@@ -188,11 +189,11 @@ fuzz_target!(|data: &[u8]| {
     let path = store.checkpoint_path(0);
     match data.split_first() {
         Some((0xFE, rest)) => {
-            let Ok(mut checkpoint) = serde_json::from_slice::<Checkpoint>(rest) else { return };
+            let Some(mut checkpoint) = Checkpoint::from_bytes(rest) else { return };
             for plan in plans {
                 checkpoint.fingerprint = plan.maps()[0].fingerprint().to_owned();
-                checkpoint.checksum = sha256_hex(serde_json::to_string(&checkpoint.unit).unwrap().as_bytes());
-                std::fs::write(&path, serde_json::to_string(&checkpoint).unwrap()).unwrap();
+                checkpoint.checksum = Checkpoint::checksum_of(&checkpoint.unit);
+                std::fs::write(&path, checkpoint.to_bytes()).unwrap();
                 load_and_check(plan, &store);
             }
         }
@@ -211,7 +212,7 @@ fuzz_target!(|data: &[u8]| {
             if u.arbitrary().unwrap_or(false) {
                 std::fs::write(store.rows_path(0), &rows).unwrap();
             }
-            std::fs::write(&path, serde_json::to_string(&checkpoint).unwrap()).unwrap();
+            std::fs::write(&path, checkpoint.to_bytes()).unwrap();
             load_and_check(plan, &store);
         }
         _ => {

@@ -156,7 +156,7 @@ fn checkpoints(dir: &Path) -> usize {
                 .filter_map(Result::ok)
                 .filter(|e| {
                     let name = e.file_name().to_string_lossy().into_owned();
-                    name.starts_with("unit-") && name.ends_with(".json")
+                    name.starts_with("unit-") && name.ends_with(".ckpt")
                 })
                 .count()
         })
@@ -755,10 +755,10 @@ fn an_injected_write_error_exits_1_and_resume_recovers() {
 
     // While computing: the second unit's checkpoint cannot be renamed into place.
     let out = tmp.path().join("computing");
-    let obstacle = out.join(".partial/unit-000001.json");
+    let obstacle = out.join(".partial/unit-000001.ckpt");
     std::fs::create_dir_all(obstacle.join("x")).unwrap();
     let failed = judder(&["sweep", &sweep, "--out", s(&out), "--quiet", "--resume"]);
-    assert_runtime_failure(&failed, "unit-000001.json", "a checkpoint that cannot be written");
+    assert_runtime_failure(&failed, "unit-000001.ckpt", "a checkpoint that cannot be written");
     assert_eq!(temporaries(&out), Vec::<String>::new());
     assert!(!out.join("roots.csv").exists() && sweep_entry(&out).is_none());
     assert!(bands(&out).is_err());
@@ -907,7 +907,7 @@ fn issue_10_orphan_temporary_files_are_removed_by_the_next_run() {
         assert_eq!(orphans.len(), round + 1, "no kill landed while roots.csv was written in 4 attempts");
     }
     // A checkpoint temporary as a run killed while saving a unit leaves it.
-    let unit_orphan = format!(".unit-000000.json.tmp-{}", dead_pid());
+    let unit_orphan = format!(".unit-000000.ckpt.tmp-{}", dead_pid());
     std::fs::write(dir.join(".partial").join(&unit_orphan), "{\"half").unwrap();
     assert!(temporaries(&dir).contains(&format!(".partial/{unit_orphan}")));
     ok(&["sweep", &sweep, "--out", s(&dir), "--quiet", "--resume"]);

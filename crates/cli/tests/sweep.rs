@@ -91,7 +91,7 @@ fn a_killed_sweep_resumes_to_the_same_files() {
                 d.filter_map(Result::ok)
                     .filter(|e| {
                         let name = e.file_name().to_string_lossy().into_owned();
-                        name.starts_with("unit-") && name.ends_with(".json")
+                        name.starts_with("unit-") && name.ends_with(".ckpt")
                     })
                     .count()
             })
@@ -184,12 +184,12 @@ fn checkpoints_are_never_discarded_silently() {
     let out = dir.path().join("out");
     let partial = out.join(".partial");
     std::fs::create_dir_all(&partial).unwrap();
-    std::fs::write(partial.join("unit-000000.json"), "{}").unwrap();
+    std::fs::write(partial.join("unit-000000.ckpt"), "{}").unwrap();
     let run = judder(&["sweep", &sweep, "--out", out.to_str().unwrap(), "--quiet"]);
     assert_eq!(run.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert!(stderr.contains("--resume") && stderr.contains("--restart"), "{stderr}");
-    assert!(partial.join("unit-000000.json").exists());
+    assert!(partial.join("unit-000000.ckpt").exists());
     let run = judder(&["sweep", &sweep, "--out", out.to_str().unwrap(), "--quiet", "--restart"]);
     assert!(run.status.success());
     assert!(!partial.exists());

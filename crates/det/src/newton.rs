@@ -186,6 +186,17 @@ pub fn newton<F: LogDerivative + ?Sized>(
             step *= options.max_step / full_length;
         }
         let mut next = s - step;
+        // A step below the tolerance is the last: s − δ is the root to
+        // within |δ|² · |f''/2f'|, and evaluating f there would only decide
+        // a backtracking that cannot matter at that size.
+        let scale = modulus(next).max(1.0);
+        if full_length <= options.step_tolerance * scale
+            || (full_length > 0.5 * previous_step && full_length <= options.floor_tolerance * scale)
+        {
+            let termination =
+                if region.contains(next) { Termination::Converged } else { Termination::LeftRegion };
+            return result(next, termination, iteration + 1, evaluations, full_length);
+        }
         let mut next_eval = f.ln_abs_and_log_derivative(next);
         evaluations += 1;
         for _ in 0..options.max_backtracks {
@@ -205,12 +216,6 @@ pub fn newton<F: LogDerivative + ?Sized>(
         eval = next_eval;
         if !region.contains(s) {
             return result(s, Termination::LeftRegion, iteration + 1, evaluations, length);
-        }
-        let scale = modulus(s).max(1.0);
-        if length <= options.step_tolerance * scale
-            || (length > 0.5 * previous_step && length <= options.floor_tolerance * scale)
-        {
-            return result(s, Termination::Converged, iteration + 1, evaluations, length);
         }
         previous_step = length;
     }

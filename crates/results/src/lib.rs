@@ -76,10 +76,10 @@ pub use study::{
     read_study_table, study_table, worst_band,
 };
 pub use sweep::{
-    BANDS_JSON, Band, BandStats, BandsFile, CRITICAL_SPEEDS_CSV, Cell, CellRoot, Checkpoint, Counts,
-    CriticalSpeedRow, GROWTH_MAP_CSV, Interval, NaturalModeDoc, PEAKS_CSV, Peak, PeakRow, RATES_CSV,
-    RIGHTMOST, ROOTS_CSV, RateRow, RatesSpec, RootRow, RunInfo, SUMMARY_JSON, Summary, SweepInfo, UnitResult,
-    WorkStats, root_rows_block,
+    BANDS_JSON, Band, BandStats, BandsFile, CHECKPOINT_MAGIC, CRITICAL_SPEEDS_CSV, Cell, CellRoot,
+    Checkpoint, Counts, CriticalSpeedRow, GROWTH_MAP_CSV, Interval, MAX_CHECKPOINT_BYTES, NaturalModeDoc,
+    PEAKS_CSV, Peak, PeakRow, RATES_CSV, RIGHTMOST, ROOTS_CSV, RateRow, RatesSpec, RootRow, RunInfo,
+    SUMMARY_JSON, Summary, SweepInfo, UnitResult, WorkStats, root_rows_block,
 };
 pub use table::{Row, read_csv, rows_block, write_csv, write_rows};
 pub use thermal::{

@@ -569,62 +569,119 @@ pub struct UnitResult {
     pub cells: Vec<Cell>,
     /// α, β at each of the unit's speeds in the thermal-rates mode (empty
     /// with fixed rates).
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub rates: Vec<[f64; 2]>,
     /// Work done.
     pub stats: WorkStats,
 }
 
+/// The first bytes of every checkpoint file: the format's name and version.
+/// A file without them (e.g. a JSON checkpoint of an older judder) is not a
+/// checkpoint, and its unit is recomputed.
+pub const CHECKPOINT_MAGIC: &[u8; 16] = b"judder-ckpt-v2\n\0";
+
+/// Largest checkpoint file read: a unit of 64 speeds × a few hundred strips
+/// is well below a megabyte.
+pub const MAX_CHECKPOINT_BYTES: u64 = 256 << 20;
+
 /// A unit's checkpoint file, written as soon as the unit is done, with
 /// checksums that are verified before it is used: a checkpoint whose
 /// content was changed is recomputed, never trusted.
+///
+/// The file is [`CHECKPOINT_MAGIC`] followed by the struct in the postcard
+/// format (its fields in order; strings and sequences length-prefixed,
+/// integers as varints, floats as their 8 little-endian bytes, so every
+/// number reads back bit for bit). A checkpoint is written and read by the
+/// same program only, and binary because a text format cost a quarter of
+/// a paper sweep's run time in formatting and parsing numbers.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Checkpoint {
     /// The map's fingerprint: a checkpoint of another sweep is ignored.
     pub fingerprint: String,
-    /// SHA-256 of the compact JSON of `unit`.
-    pub checksum: String,
-    /// SHA-256 of the unit's block of roots.csv rows.
-    pub rows_sha256: String,
+    /// XXH3-128 of `unit` in the postcard format ([`Self::checksum_of`]).
+    pub checksum: u128,
+    /// XXH3-128 of the unit's block of roots.csv rows
+    /// ([`Self::rows_checksum_of`]).
+    pub rows_checksum: u128,
     /// Number of rows in that block.
     pub rows: u64,
     /// The unit's results.
     pub unit: UnitResult,
 }
 
+/// The XXH3-128 digest of `bytes`: a checksum against damage (a changed
+/// bit, a file cut short, another unit's file), at ~10× the speed of
+/// SHA-256. Checkpoints are the program's own scratch files, not shared
+/// results, so they need no cryptographic hash; the manifest's SHA-256
+/// guards the files people keep.
+fn xxh3_128(bytes: &[u8]) -> u128 {
+    twox_hash::XxHash3_128::oneshot(bytes)
+}
+
+/// `value` in the postcard format, appended to `bytes`.
+fn append_postcard<T: Serialize + ?Sized>(value: &T, bytes: Vec<u8>) -> Vec<u8> {
+    postcard::to_extend(value, bytes).expect("checkpoint fields serialise")
+}
+
 impl Checkpoint {
     /// The checkpoint of `unit` of the map with `fingerprint`, whose rows
     /// block is `rows` (`count` rows).
     pub fn new(fingerprint: &str, unit: UnitResult, rows: &[u8], count: u64) -> Self {
-        let checksum = crate::sha256_hex(serde_json::to_string(&unit).expect("units serialise").as_bytes());
         Self {
             fingerprint: fingerprint.to_owned(),
-            checksum,
-            rows_sha256: crate::sha256_hex(rows),
+            checksum: Self::checksum_of(&unit),
+            rows_checksum: Self::rows_checksum_of(rows),
             rows: count,
             unit,
         }
     }
 
-    /// The compact JSON text of the checkpoint [`Self::new`] would make of
-    /// `unit`, equal to `serde_json::to_string` of it, with the unit
-    /// serialised once (for its checksum and as the text's last field)
-    /// instead of twice.
-    pub fn text(fingerprint: &str, unit: &UnitResult, rows: &[u8], count: u64) -> String {
-        let unit_json = serde_json::to_string(unit).expect("units serialise");
-        let string = |s: &str| serde_json::to_string(s).expect("strings serialise");
-        format!(
-            "{{\"fingerprint\":{},\"checksum\":{},\"rows_sha256\":{},\"rows\":{count},\"unit\":{unit_json}}}",
-            string(fingerprint),
-            string(&crate::sha256_hex(unit_json.as_bytes())),
-            string(&crate::sha256_hex(rows)),
-        )
+    /// The bytes of the checkpoint file [`Self::new`] would make of `unit`,
+    /// equal to [`Self::to_bytes`] of it, with the unit serialised once (for
+    /// its checksum and as the file's last field) and not copied.
+    pub fn file_bytes(fingerprint: &str, unit: &UnitResult, rows: &[u8], count: u64) -> Vec<u8> {
+        let unit_bytes = append_postcard(unit, Vec::new());
+        let mut bytes = Vec::with_capacity(CHECKPOINT_MAGIC.len() + 256 + unit_bytes.len());
+        bytes.extend_from_slice(CHECKPOINT_MAGIC);
+        bytes = append_postcard(fingerprint, bytes);
+        bytes = append_postcard(&xxh3_128(&unit_bytes), bytes);
+        bytes = append_postcard(&Self::rows_checksum_of(rows), bytes);
+        bytes = append_postcard(&count, bytes);
+        bytes.extend_from_slice(&unit_bytes);
+        bytes
+    }
+
+    /// The checkpoint file of `self` as it stands (its checksums are not
+    /// recomputed).
+    pub fn to_bytes(&self) -> Vec<u8> {
+        append_postcard(self, CHECKPOINT_MAGIC.to_vec())
+    }
+
+    /// The checkpoint in the file `bytes`: None unless they start with
+    /// [`CHECKPOINT_MAGIC`] and the rest is exactly one checkpoint. Its
+    /// checksums are not verified ([`Self::intact`]).
+    pub fn from_bytes(bytes: &[u8]) -> Option<Self> {
+        let body = bytes.strip_prefix(CHECKPOINT_MAGIC.as_slice())?;
+        match postcard::take_from_bytes::<Self>(body) {
+            Ok((checkpoint, [])) => Some(checkpoint),
+            _ => None,
+        }
+    }
+
+    /// The checksum a checkpoint of `unit` carries: the XXH3-128 of its
+    /// postcard bytes.
+    pub fn checksum_of(unit: &UnitResult) -> u128 {
+        xxh3_128(&append_postcard(unit, Vec::new()))
+    }
+
+    /// The checksum a checkpoint carries of its unit's rows block `rows`:
+    /// their XXH3-128.
+    pub fn rows_checksum_of(rows: &[u8]) -> u128 {
+        xxh3_128(rows)
     }
 
     /// Whether `unit` still has the checksum it was saved with.
     pub fn intact(&self) -> bool {
-        serde_json::to_string(&self.unit)
-            .is_ok_and(|text| crate::sha256_hex(text.as_bytes()) == self.checksum)
+        Self::checksum_of(&self.unit) == self.checksum
     }
 }
 
@@ -632,10 +689,11 @@ impl Checkpoint {
 mod tests {
     use super::*;
 
-    /// The checkpoint text built around the unit's JSON is the serde text of
-    /// the checkpoint, so it reads back and its checksums hold.
+    /// The checkpoint file built around the unit's bytes is the serialised
+    /// checkpoint, so it reads back bit for bit and its checksums hold;
+    /// anything but exactly one checkpoint after the magic is refused.
     #[test]
-    fn checkpoint_text_is_the_serialised_checkpoint() {
+    fn checkpoint_file_bytes_are_the_serialised_checkpoint() {
         let root = |sigma: f64, branch| CellRoot { sigma, im: 10.000_123_4, branch };
         let unit = UnitResult {
             index: 7,
@@ -647,18 +705,40 @@ mod tests {
                     roots: vec![root(0.0065, Branch::AntiPhase), root(-1e-7, Branch::InPhase)],
                 },
                 Cell { speed_index: 4, hot_spots: 10, certified: false, roots: vec![] },
+                Cell {
+                    speed_index: 5,
+                    hot_spots: u32::MAX,
+                    certified: true,
+                    roots: vec![root(f64::MIN_POSITIVE, Branch::Unlabelled), root(-0.0, Branch::Mechanical)],
+                },
             ],
             rates: vec![[1.000_02, 0.999_97]],
-            stats: WorkStats { cells: 2, newton_iterations: 9, ..WorkStats::default() },
+            stats: WorkStats {
+                cells: 3,
+                newton_iterations: 9,
+                subdivisions: u64::MAX,
+                ..WorkStats::default()
+            },
         };
         let rows = b"41.39,10,anti-phase,0.0065,10.0001234,1.69,413.9,true\n";
         for fingerprint in ["abc", "with \"quotes\" and \\ and \u{e9}"] {
-            let text = Checkpoint::text(fingerprint, &unit, rows, 1);
+            let bytes = Checkpoint::file_bytes(fingerprint, &unit, rows, 1);
             let checkpoint = Checkpoint::new(fingerprint, unit.clone(), rows, 1);
-            assert_eq!(text, serde_json::to_string(&checkpoint).unwrap());
-            let back: Checkpoint = serde_json::from_str(&text).unwrap();
+            assert_eq!(bytes, checkpoint.to_bytes());
+            assert!(bytes.starts_with(CHECKPOINT_MAGIC));
+            let back = Checkpoint::from_bytes(&bytes).unwrap();
             assert!(back.intact());
             assert_eq!(back, checkpoint);
+            assert_eq!(back.unit.cells[2].roots[1].sigma.to_bits(), (-0.0f64).to_bits());
+
+            let mut longer = bytes.clone();
+            longer.push(0);
+            assert_eq!(Checkpoint::from_bytes(&longer), None, "a trailing byte");
+            assert_eq!(Checkpoint::from_bytes(&bytes[..bytes.len() - 1]), None, "cut short");
+            assert_eq!(Checkpoint::from_bytes(&bytes[1..]), None, "no magic");
+            let mut edited = back.clone();
+            edited.unit.cells[0].certified = false;
+            assert!(!edited.intact(), "an edited unit keeps its old checksum");
         }
     }
 

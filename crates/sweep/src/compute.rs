@@ -94,8 +94,11 @@ pub struct RateRegime {
     pub steps_per_rev: u64,
 }
 
-/// Speeds between two exact nodes of the interpolated thermal rates.
-pub const RATE_NODE_SPACING: usize = 32;
+/// Speeds between two exact nodes of the interpolated thermal rates: 63,
+/// so that a unit of 64 speeds has its two ends as nodes and its middle as
+/// the check point (the paper grid: 660 model runs for 9001 speeds, the
+/// rates within 0.022 % of the model; 32 took 895 runs, within 0.02 %).
+pub const RATE_NODE_SPACING: usize = 63;
 
 /// Fewest consecutive speeds whose thermal rates are interpolated as one
 /// run; fewer are split by regime straight away.
@@ -122,7 +125,8 @@ pub const RATE_CHECK_TOLERANCE: f64 = 1e-4;
 /// the same way on its own (nodes at most [`RATE_NODE_SPACING`] apart and
 /// at both ends), or computed exactly when it is shorter than
 /// [`MIN_INTERPOLATED_REGIME`] or fails its checks. Runs shorter than
-/// [`MIN_INTERPOLATED_SPEEDS`] go to the split at once.
+/// [`MIN_INTERPOLATED_SPEEDS`] go to the split at once. Every speed the
+/// model ran at keeps its exact rates.
 pub fn interpolate_rates(
     speeds: &[f64],
     exact: impl Fn(f64) -> Result<ThermalRates, SweepError>,
@@ -166,6 +170,13 @@ pub fn interpolate_rates(
             }
         }
         start = end;
+    }
+    // A speed the model ran at (a node or check point of the whole run, or
+    // of a piece that failed) keeps its exact rates.
+    for (rate, &f) in rates.iter_mut().zip(speeds) {
+        if let Some(&(_, exact)) = computed.borrow().iter().find(|(g, _)| g.to_bits() == f.to_bits()) {
+            *rate = exact;
+        }
     }
     Ok(rates)
 }

@@ -32,9 +32,8 @@ pub const SHARDS_DIR: &str = "shards";
 /// What a run knows of one unit's files after writing or checking them: the
 /// XXH3-128 digests of the checkpoint file and (when the run wrote or read
 /// it) of the rows file. A later read in the same process that sees the same
-/// bytes again skips the checks ([`Store::with_verified`]). XXH3 is not a
-/// cryptographic hash, and need not be: it recognises the process's own
-/// files, while the checkpoint's SHA-256 checksums guard them across runs.
+/// bytes again skips the checks ([`Store::with_verified`]): the checkpoint's
+/// shape and the formatting of its rows, not only its checksums.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct VerifiedUnit {
     checkpoint: u128,
@@ -110,7 +109,7 @@ impl Store {
 
     /// Path of the checkpoint of the unit with global index `global`.
     pub fn checkpoint_path(&self, global: usize) -> PathBuf {
-        self.unit_dir(global).join(format!("unit-{global:06}.json"))
+        self.unit_dir(global).join(format!("unit-{global:06}.ckpt"))
     }
 
     /// Path of the roots.csv rows of the unit with global index `global`.
@@ -148,9 +147,9 @@ impl Store {
         let dir = self.unit_dir(global);
         std::fs::create_dir_all(&dir).map_err(|e| write_error(&dir, e))?;
         judder_io::atomic_write_unsynced(&self.rows_path(global), rows)?;
-        let text = Checkpoint::text(map.fingerprint(), result, rows, count);
-        judder_io::atomic_write_unsynced(&self.checkpoint_path(global), text.as_bytes())?;
-        Ok(VerifiedUnit { checkpoint: digest(text.as_bytes()), rows: Some(digest(rows)) })
+        let bytes = Checkpoint::file_bytes(map.fingerprint(), result, rows, count);
+        judder_io::atomic_write_unsynced(&self.checkpoint_path(global), &bytes)?;
+        Ok(VerifiedUnit { checkpoint: digest(&bytes), rows: Some(digest(rows)) })
     }
 
     /// The checkpoint of `unit` if it exists, is intact (its checksum), belongs
@@ -159,7 +158,7 @@ impl Store {
     /// rates), work counts that agree with its cells and stay below
     /// [`MAX_UNIT_WORK`], and the row count and rows-block checksum of its
     /// cells (the checksum covers `unit` only, and merge adds up `rows` and
-    /// copies a rows file whose SHA-256 matches); None otherwise, so that
+    /// copies a rows file whose checksum matches); None otherwise, so that
     /// the unit is recomputed. Never panics on a damaged file.
     pub fn load(&self, plan: &Plan, unit: UnitId) -> Option<Checkpoint> {
         self.load_with_digest(plan, unit).map(|(checkpoint, _)| checkpoint)
@@ -171,10 +170,11 @@ impl Store {
     pub fn load_with_digest(&self, plan: &Plan, unit: UnitId) -> Option<(Checkpoint, VerifiedUnit)> {
         let global = plan.maps()[unit.map].first_unit() + unit.index;
         let bytes =
-            judder_io::read_capped(&self.checkpoint_path(global), judder_results::MAX_JSON_BYTES).ok()?;
+            judder_io::read_capped(&self.checkpoint_path(global), judder_results::MAX_CHECKPOINT_BYTES)
+                .ok()?;
         let verified = VerifiedUnit { checkpoint: digest(&bytes), rows: None };
         if self.verified_unit(global, verified.checkpoint).is_some() {
-            return serde_json::from_slice(&bytes).ok().map(|checkpoint| (checkpoint, verified));
+            return Checkpoint::from_bytes(&bytes).map(|checkpoint| (checkpoint, verified));
         }
         Self::check(plan, unit, &bytes).map(|(checkpoint, _)| (checkpoint, verified))
     }
@@ -196,12 +196,13 @@ impl Store {
         unit: UnitId,
     ) -> Result<Option<(Checkpoint, Vec<u8>)>, SweepError> {
         let global = plan.maps()[unit.map].first_unit() + unit.index;
-        let Ok(bytes) = judder_io::read_capped(&self.checkpoint_path(global), judder_results::MAX_JSON_BYTES)
+        let Ok(bytes) =
+            judder_io::read_capped(&self.checkpoint_path(global), judder_results::MAX_CHECKPOINT_BYTES)
         else {
             return Ok(None);
         };
         if let Some(known) = self.verified_unit(global, digest(&bytes)) {
-            let Ok(checkpoint) = serde_json::from_slice::<Checkpoint>(&bytes) else {
+            let Some(checkpoint) = Checkpoint::from_bytes(&bytes) else {
                 return Ok(None);
             };
             if let Some(rows_digest) = known.rows
@@ -221,7 +222,8 @@ impl Store {
     pub fn verify(&self, plan: &Plan, unit: UnitId) -> Option<VerifiedUnit> {
         let global = plan.maps()[unit.map].first_unit() + unit.index;
         let bytes =
-            judder_io::read_capped(&self.checkpoint_path(global), judder_results::MAX_JSON_BYTES).ok()?;
+            judder_io::read_capped(&self.checkpoint_path(global), judder_results::MAX_CHECKPOINT_BYTES)
+                .ok()?;
         Self::check(plan, unit, &bytes).map(|_| VerifiedUnit { checkpoint: digest(&bytes), rows: None })
     }
 
@@ -243,7 +245,7 @@ impl Store {
     fn check(plan: &Plan, unit: UnitId, bytes: &[u8]) -> Option<(Checkpoint, Vec<u8>)> {
         let map = &plan.maps()[unit.map];
         let global = map.first_unit() + unit.index;
-        let checkpoint: Checkpoint = serde_json::from_slice(bytes).ok()?;
+        let checkpoint = Checkpoint::from_bytes(bytes)?;
         let result = &checkpoint.unit;
         let def = map.def();
         let speeds = map.unit_speeds(unit.index);
@@ -295,7 +297,7 @@ impl Store {
             return None;
         }
         let (rows, count) = unit_rows(plan, unit, result);
-        (count == checkpoint.rows && judder_results::sha256_hex(&rows) == checkpoint.rows_sha256)
+        (count == checkpoint.rows && Checkpoint::rows_checksum_of(&rows) == checkpoint.rows_checksum)
             .then_some((checkpoint, rows))
     }
 
@@ -305,7 +307,7 @@ impl Store {
     pub fn rows(&self, plan: &Plan, unit: UnitId, checkpoint: &Checkpoint) -> Result<Vec<u8>, SweepError> {
         let path = self.rows_path(checkpoint.unit.index);
         if let Ok(bytes) = std::fs::read(&path)
-            && judder_results::sha256_hex(&bytes) == checkpoint.rows_sha256
+            && Checkpoint::rows_checksum_of(&bytes) == checkpoint.rows_checksum
         {
             return Ok(bytes);
         }

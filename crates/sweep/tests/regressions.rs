@@ -64,7 +64,7 @@ fn issue_10_strong_thermal_coupling_verdict() {
 /// the files of a clean run, never panicking.
 #[test]
 fn issue_10_tampered_checkpoints_are_recomputed() {
-    use judder_results::{Checkpoint, sha256_hex};
+    use judder_results::Checkpoint;
     use judder_sweep::compute::compute_unit;
     use judder_sweep::store::unit_rows;
     use judder_sweep::{Plan, Store, UnitId, run_sweep};
@@ -79,28 +79,22 @@ fn issue_10_tampered_checkpoints_are_recomputed() {
     let unit = UnitId { map: 0, index: 0 };
     let result = compute_unit(&plan.maps()[0], unit).unwrap();
     let (rows, count) = unit_rows(&plan, unit, &result);
-    type Edit = fn(&mut serde_json::Value);
+    type Edit = fn(&mut Checkpoint);
     let edits: [(&str, Edit, bool); 7] = [
-        ("a σ digit", |v| v["unit"]["cells"][0]["roots"][0]["sigma"] = serde_json::json!(0.0123), false),
-        ("the certified flag", |v| v["unit"]["cells"][0]["certified"] = serde_json::json!(false), false),
-        ("the unit index", |v| v["unit"]["index"] = serde_json::json!(1), true),
-        ("a hot-spot number", |v| v["unit"]["cells"][0]["hot_spots"] = serde_json::json!(12), true),
+        ("a σ digit", |c| c.unit.cells[0].roots[0].sigma = 0.0123, false),
+        ("the certified flag", |c| c.unit.cells[0].certified = false, false),
+        ("the unit index", |c| c.unit.index = 1, true),
+        ("a hot-spot number", |c| c.unit.cells[0].hot_spots = 12, true),
         (
             "duplicated cells",
-            |v| {
-                let cell = v["unit"]["cells"][0].clone();
-                v["unit"]["cells"].as_array_mut().unwrap().push(cell);
+            |c| {
+                let cell = c.unit.cells[0].clone();
+                c.unit.cells.push(cell);
             },
             true,
         ),
-        (
-            "a shortened cells array",
-            |v| {
-                v["unit"]["cells"].as_array_mut().unwrap().pop();
-            },
-            true,
-        ),
-        ("unsorted roots", |v| v["unit"]["cells"][0]["roots"].as_array_mut().unwrap().reverse(), true),
+        ("a shortened cells array", |c| drop(c.unit.cells.pop()), true),
+        ("unsorted roots", |c| c.unit.cells[0].roots.reverse(), true),
     ];
     for (what, edit, fix_checksum) in edits {
         for fix in [false, fix_checksum] {
@@ -108,14 +102,12 @@ fn issue_10_tampered_checkpoints_are_recomputed() {
             let store = Store::in_dir(out.path());
             store.save(&plan, unit, &result, &rows, count).unwrap();
             let path = store.checkpoint_path(0);
-            let mut value: serde_json::Value =
-                serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
-            edit(&mut value);
+            let mut checkpoint = Checkpoint::from_bytes(&std::fs::read(&path).unwrap()).unwrap();
+            edit(&mut checkpoint);
             if fix {
-                let unit_text = serde_json::to_string(&value["unit"]).unwrap();
-                value["checksum"] = serde_json::json!(sha256_hex(unit_text.as_bytes()));
+                checkpoint.checksum = Checkpoint::checksum_of(&checkpoint.unit);
             }
-            std::fs::write(&path, serde_json::to_string(&value).unwrap()).unwrap();
+            std::fs::write(&path, checkpoint.to_bytes()).unwrap();
             let mut options = common::options(out.path(), 2);
             options.resume = true;
             let report = run_sweep(&def, &options, &|_| {}).unwrap();
@@ -131,8 +123,7 @@ fn issue_10_tampered_checkpoints_are_recomputed() {
     let store = Store::in_dir(out.path());
     store.save(&plan, unit, &result, &rows, count).unwrap();
     std::fs::write(store.rows_path(0), b"40.0,9,anti-phase,0.5,9.0,1.0,1.0,true\n").unwrap();
-    let checkpoint: Checkpoint =
-        serde_json::from_slice(&std::fs::read(store.checkpoint_path(0)).unwrap()).unwrap();
+    let checkpoint = Checkpoint::from_bytes(&std::fs::read(store.checkpoint_path(0)).unwrap()).unwrap();
     assert!(checkpoint.intact());
     let mut options = common::options(out.path(), 2);
     options.resume = true;
@@ -181,7 +172,7 @@ fn issue_10_results_are_verified_and_directories_locked() {
 /// recomputed.
 #[test]
 fn fuzz_checkpoint_rows_and_work_counts_are_checked() {
-    use judder_results::{Checkpoint, sha256_hex};
+    use judder_results::Checkpoint;
     use judder_sweep::compute::compute_unit;
     use judder_sweep::store::unit_rows;
     use judder_sweep::{Plan, Store, UnitId};
@@ -196,8 +187,7 @@ fn fuzz_checkpoint_rows_and_work_counts_are_checked() {
     let store = Store::in_dir(dir.path());
     store.save(&plan, unit, &result, &rows, count).unwrap();
     assert!(store.load(&plan, unit).is_some(), "an intact checkpoint loads");
-    let saved: Checkpoint =
-        serde_json::from_slice(&std::fs::read(store.checkpoint_path(0)).unwrap()).unwrap();
+    let saved = Checkpoint::from_bytes(&std::fs::read(store.checkpoint_path(0)).unwrap()).unwrap();
     let forged_rows: &[u8] = b"40.0,9,anti-phase,0.5,9.0,1.0,1.0,true\n";
     type Edit = fn(&mut Checkpoint, &[u8]);
     let edits: [(&str, Edit); 5] = [
@@ -205,14 +195,16 @@ fn fuzz_checkpoint_rows_and_work_counts_are_checked() {
         ("the row count, to u64::MAX", |c, _| c.rows = u64::MAX),
         ("the cells of the work counts", |c, _| c.unit.stats.cells += 1),
         ("a work count, to u64::MAX", |c, _| c.unit.stats.newton_iterations = u64::MAX),
-        ("the rows checksum, naming a forged rows file", |c, forged| c.rows_sha256 = sha256_hex(forged)),
+        ("the rows checksum, naming a forged rows file", |c, forged| {
+            c.rows_checksum = Checkpoint::rows_checksum_of(forged)
+        }),
     ];
     for (what, edit) in edits {
         let mut checkpoint = saved.clone();
         edit(&mut checkpoint, forged_rows);
-        checkpoint.checksum = sha256_hex(serde_json::to_string(&checkpoint.unit).unwrap().as_bytes());
+        checkpoint.checksum = Checkpoint::checksum_of(&checkpoint.unit);
         assert!(checkpoint.intact());
-        std::fs::write(store.checkpoint_path(0), serde_json::to_string(&checkpoint).unwrap()).unwrap();
+        std::fs::write(store.checkpoint_path(0), checkpoint.to_bytes()).unwrap();
         std::fs::write(store.rows_path(0), forged_rows).unwrap();
         assert!(store.load(&plan, unit).is_none(), "{what} was trusted");
     }

@@ -81,7 +81,7 @@ fn resumed_run_writes_the_same_files() {
     let partial = resumed.path().join(".partial");
     std::fs::create_dir_all(&partial).unwrap();
     save_first_unit(&def, resumed.path());
-    std::fs::write(partial.join(".unit-000001.json.tmp-1"), "{garbage").unwrap();
+    std::fs::write(partial.join(".unit-000001.ckpt.tmp-1"), "{garbage").unwrap();
     let mut opts = options(resumed.path(), 1);
     opts.resume = true;
     let report = run_sweep(&def, &opts, &|_| {}).unwrap();
@@ -137,10 +137,11 @@ fn verified_files_changed_after_the_save_are_not_trusted() {
     assert_eq!(std::fs::read(&rows_path).unwrap(), rows);
 
     let checkpoint_path = store.checkpoint_path(0);
-    let text = std::fs::read_to_string(&checkpoint_path).unwrap();
-    let changed = text.replacen("\"certified\":true", "\"certified\":false", 1);
-    assert_ne!(changed, text);
-    std::fs::write(&checkpoint_path, changed).unwrap();
+    let bytes = std::fs::read(&checkpoint_path).unwrap();
+    let mut changed = judder_results::Checkpoint::from_bytes(&bytes).unwrap();
+    assert!(changed.unit.cells[0].certified);
+    changed.unit.cells[0].certified = false;
+    std::fs::write(&checkpoint_path, changed.to_bytes()).unwrap();
     assert!(trusting.load_with_rows(&plan, unit).unwrap().is_none());
 }
 

@@ -112,31 +112,48 @@ impl Slab {
 
     /// `steps` heating steps: the fixed fluxes `q_inner`, `q_outer` (W/m²,
     /// positive into the faces) through the ghost nodes, then Eq. 5.
-    #[inline]
     pub fn heat(&mut self, steps: u64, q_inner: f64, q_outer: f64) {
-        let offset_inner = self.gain * q_inner;
-        let offset_outer = self.gain * q_outer;
-        for _ in 0..steps {
-            self.set_ghosts(offset_inner, offset_outer);
-            self.diffuse();
-        }
+        pulp::Arch::new().dispatch(Phase { slab: self, steps, cooling: None, q_inner, q_outer });
     }
 
     /// `steps` cooling steps: the loss q_out(T_s) of each face (explicit,
     /// at the face temperature of the step's start) through the ghost nodes,
     /// then Eq. 5. Returns Σ over the steps of q_out,inner + q_out,outer, W/m².
-    #[inline]
     pub fn cool(&mut self, steps: u64, fluxes: &Fluxes) -> f64 {
+        pulp::Arch::new().dispatch(Phase {
+            slab: self,
+            steps,
+            cooling: Some(fluxes),
+            q_inner: 0.0,
+            q_outer: 0.0,
+        })
+    }
+
+    /// The steps of [`Self::heat`] (`cooling` None) or [`Self::cool`].
+    #[inline(always)]
+    fn run_phase(&mut self, steps: u64, cooling: Option<&Fluxes>, q_inner: f64, q_outer: f64) -> f64 {
         let mut lost = 0.0;
-        for _ in 0..steps {
-            let q_inner = fluxes.cooling(self.inner());
-            let q_outer = match self.mirror {
-                Some(_) => q_inner,
-                None => fluxes.cooling(self.outer()),
-            };
-            self.set_ghosts(-self.gain * q_inner, -self.gain * q_outer);
-            self.diffuse();
-            lost += q_inner + q_outer;
+        match cooling {
+            None => {
+                let offset_inner = self.gain * q_inner;
+                let offset_outer = self.gain * q_outer;
+                for _ in 0..steps {
+                    self.set_ghosts(offset_inner, offset_outer);
+                    self.diffuse();
+                }
+            }
+            Some(fluxes) => {
+                for _ in 0..steps {
+                    let q_inner = fluxes.cooling(self.inner());
+                    let q_outer = match self.mirror {
+                        Some(_) => q_inner,
+                        None => fluxes.cooling(self.outer()),
+                    };
+                    self.set_ghosts(-self.gain * q_inner, -self.gain * q_outer);
+                    self.diffuse();
+                    lost += q_inner + q_outer;
+                }
+            }
         }
         lost
     }
@@ -170,6 +187,31 @@ impl Slab {
             *o = b + r * ((a + c) - 2.0 * b);
         }
         std::mem::swap(&mut self.cur, &mut self.next);
+    }
+}
+
+/// One phase of a revolution's steps, compiled for the instruction set pulp
+/// finds at run time (AVX2 where the CPU has it, baseline x86-64 otherwise):
+/// the stencil loop of [`Slab::diffuse`] is plain code that the compiler
+/// vectorises to the width it is allowed. The operations and their order do
+/// not change (no fused multiply-add without fast-math), so the
+/// temperatures are the same bits on every CPU.
+struct Phase<'a> {
+    slab: &'a mut Slab,
+    steps: u64,
+    /// The losses of a cooling phase; None for heating.
+    cooling: Option<&'a Fluxes>,
+    /// Heating fluxes into the faces, W/m².
+    q_inner: f64,
+    q_outer: f64,
+}
+
+impl pulp::WithSimd for Phase<'_> {
+    type Output = f64;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> f64 {
+        self.slab.run_phase(self.steps, self.cooling, self.q_inner, self.q_outer)
     }
 }
 
@@ -369,6 +411,46 @@ mod tests {
             assert_eq!(full_outcome.heat_lost_j_m2, half_outcome.heat_lost_j_m2);
             let stored = full_outcome.stored_j_m2;
             assert!((stored - half_outcome.stored_j_m2).abs() < 1e-12 * stored, "n = {n}");
+        }
+    }
+
+    /// The phases compiled for the CPU (AVX2 where present) give the
+    /// temperatures and losses of baseline scalar code bit for bit, on the
+    /// full and the half grid.
+    #[test]
+    fn every_instruction_set_gives_the_same_temperatures() {
+        use pulp::Simd as _;
+        for (n, symmetric) in [(221, true), (221, false), (220, true), (7, false)] {
+            let params = ThermalParams { n_elements: n, ..ThermalParams::paper() };
+            let problem =
+                Problem { symmetric, ..Problem::new(&params, &ThermalRun::new(251.0, 0.3)).unwrap() };
+            let fluxes = &problem.fluxes;
+            let mut dispatched = Slab::new(&params, &problem.plan, symmetric);
+            let mut scalar = dispatched.clone();
+            let (mut lost_dispatched, mut lost_scalar) = (0.0, 0.0);
+            for _ in 0..20 {
+                dispatched.heat(37, fluxes.q_in_inner, fluxes.q_in_outer);
+                lost_dispatched += dispatched.cool(501, fluxes);
+                let (q_inner, q_outer) = (fluxes.q_in_inner, fluxes.q_in_outer);
+                pulp::Scalar.vectorize(Phase {
+                    slab: &mut scalar,
+                    steps: 37,
+                    cooling: None,
+                    q_inner,
+                    q_outer,
+                });
+                lost_scalar += pulp::Scalar.vectorize(Phase {
+                    slab: &mut scalar,
+                    steps: 501,
+                    cooling: Some(fluxes),
+                    q_inner: 0.0,
+                    q_outer: 0.0,
+                });
+            }
+            let bits = |slab: &Slab| slab.cur.iter().map(|t| t.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&dispatched), bits(&scalar), "n = {n}, symmetric: {symmetric}");
+            assert_eq!(lost_dispatched.to_bits(), lost_scalar.to_bits());
+            assert!(dispatched.inner() > dispatched.t_inf + 1.0, "the faces were heated");
         }
     }
 
