@@ -613,7 +613,7 @@ pub struct Checkpoint {
 /// SHA-256. Checkpoints are the program's own scratch files, not shared
 /// results, so they need no cryptographic hash; the manifest's SHA-256
 /// guards the files people keep.
-fn xxh3_128(bytes: &[u8]) -> u128 {
+pub fn xxh3_128(bytes: &[u8]) -> u128 {
     twox_hash::XxHash3_128::oneshot(bytes)
 }
 
@@ -635,16 +635,17 @@ impl Checkpoint {
         }
     }
 
-    /// The bytes of the checkpoint file [`Self::new`] would make of `unit`,
+    /// The bytes of the checkpoint file [`Self::new`] would make of `unit`
+    /// and a rows block whose [`Self::rows_checksum_of`] is `rows_checksum`,
     /// equal to [`Self::to_bytes`] of it, with the unit serialised once (for
     /// its checksum and as the file's last field) and not copied.
-    pub fn file_bytes(fingerprint: &str, unit: &UnitResult, rows: &[u8], count: u64) -> Vec<u8> {
+    pub fn file_bytes(fingerprint: &str, unit: &UnitResult, rows_checksum: u128, count: u64) -> Vec<u8> {
         let unit_bytes = append_postcard(unit, Vec::new());
         let mut bytes = Vec::with_capacity(CHECKPOINT_MAGIC.len() + 256 + unit_bytes.len());
         bytes.extend_from_slice(CHECKPOINT_MAGIC);
         bytes = append_postcard(fingerprint, bytes);
         bytes = append_postcard(&xxh3_128(&unit_bytes), bytes);
-        bytes = append_postcard(&Self::rows_checksum_of(rows), bytes);
+        bytes = append_postcard(&rows_checksum, bytes);
         bytes = append_postcard(&count, bytes);
         bytes.extend_from_slice(&unit_bytes);
         bytes
@@ -722,7 +723,7 @@ mod tests {
         };
         let rows = b"41.39,10,anti-phase,0.0065,10.0001234,1.69,413.9,true\n";
         for fingerprint in ["abc", "with \"quotes\" and \\ and \u{e9}"] {
-            let bytes = Checkpoint::file_bytes(fingerprint, &unit, rows, 1);
+            let bytes = Checkpoint::file_bytes(fingerprint, &unit, Checkpoint::rows_checksum_of(rows), 1);
             let checkpoint = Checkpoint::new(fingerprint, unit.clone(), rows, 1);
             assert_eq!(bytes, checkpoint.to_bytes());
             assert!(bytes.starts_with(CHECKPOINT_MAGIC));

@@ -40,10 +40,9 @@ pub struct VerifiedUnit {
     rows: Option<u128>,
 }
 
-/// The XXH3-128 digest of a file's bytes ([`VerifiedUnit`]).
-fn digest(bytes: &[u8]) -> u128 {
-    twox_hash::XxHash3_128::oneshot(bytes)
-}
+// The XXH3-128 digest of a file's bytes (`VerifiedUnit`); of a rows block,
+// the checksum its checkpoint carries.
+use judder_results::xxh3_128 as digest;
 
 impl VerifiedUnit {
     /// The same, with the digest of the rows block `rows` as the unit's
@@ -147,9 +146,10 @@ impl Store {
         let dir = self.unit_dir(global);
         std::fs::create_dir_all(&dir).map_err(|e| write_error(&dir, e))?;
         judder_io::atomic_write_unsynced(&self.rows_path(global), rows)?;
-        let bytes = Checkpoint::file_bytes(map.fingerprint(), result, rows, count);
+        let rows_digest = digest(rows);
+        let bytes = Checkpoint::file_bytes(map.fingerprint(), result, rows_digest, count);
         judder_io::atomic_write_unsynced(&self.checkpoint_path(global), &bytes)?;
-        Ok(VerifiedUnit { checkpoint: digest(&bytes), rows: Some(digest(rows)) })
+        Ok(VerifiedUnit { checkpoint: digest(&bytes), rows: Some(rows_digest) })
     }
 
     /// The checkpoint of `unit` if it exists, is intact (its checksum), belongs
