@@ -53,7 +53,7 @@ fn strip(c: &mut Criterion) {
     c.bench_function("solve_labelled_from (roots + branches, as a sweep), N=10", |b| {
         b.iter(|| {
             StripSolver::new(&matrix, DEFAULT_SIGMA_RANGE, &options)
-                .solve_labelled_from(black_box(10), &[], &[])
+                .solve_labelled_from(black_box(10), &[], Vec::new())
                 .unwrap()
         })
     });

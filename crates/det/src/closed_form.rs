@@ -82,7 +82,7 @@ impl WithDerivative {
 
     /// Value and derivative at the point whose powers 1, s, …, s⁶ are
     /// `powers`.
-    #[inline(always)]
+    #[cfg(test)]
     fn at(&self, powers: &[Complex64; 7]) -> (Complex64, Complex64) {
         let (mut re, mut im) = (0.0, 0.0);
         for (c, p) in self.value.iter().zip(powers) {
@@ -98,9 +98,58 @@ impl WithDerivative {
     }
 }
 
+/// The four polynomials Δ, Aᵢ, Aₒ, B of [`DetPolynomials`] side by side:
+/// entry k holds the coefficients of sᵏ, one polynomial per lane, so that
+/// one evaluation sums the four in vectors
+/// ([`DetPolynomials::at`]), each lane in [`WithDerivative::at`]'s order.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct SideBySide {
+    value: [[f64; 4]; 7],
+    derivative: [[f64; 4]; 6],
+}
+
+impl SideBySide {
+    fn new(polynomials: [&WithDerivative; 4]) -> Self {
+        let mut value = [[0.0; 4]; 7];
+        let mut derivative = [[0.0; 4]; 6];
+        for (lane, polynomial) in polynomials.iter().enumerate() {
+            for (k, c) in polynomial.value.iter().enumerate() {
+                value[k][lane] = *c;
+            }
+            for (k, c) in polynomial.derivative.iter().enumerate() {
+                derivative[k][lane] = *c;
+            }
+        }
+        Self { value, derivative }
+    }
+
+    /// Values and derivatives of the four polynomials at the point whose
+    /// powers 1, s, …, s⁶ are `powers`: (re, im) of the values, then of
+    /// the derivatives, lane by lane.
+    #[inline(always)]
+    fn at(&self, powers: &[Complex64; 7]) -> [[f64; 4]; 4] {
+        let mut sums = [[0.0; 4]; 4];
+        for (c, p) in self.value.iter().zip(powers) {
+            for lane in 0..4 {
+                sums[0][lane] += c[lane] * p.re;
+                sums[1][lane] += c[lane] * p.im;
+            }
+        }
+        for (c, p) in self.derivative.iter().zip(powers) {
+            for lane in 0..4 {
+                sums[2][lane] += c[lane] * p.re;
+                sums[3][lane] += c[lane] * p.im;
+            }
+        }
+        sums
+    }
+}
+
 /// The polynomials of det A for one operating point (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct DetPolynomials {
+    /// Δ, Aᵢ, Aₒ and B side by side, for [`Self::at`].
+    side_by_side: SideBySide,
     delta: WithDerivative,
     a_inner: WithDerivative,
     a_outer: WithDerivative,
@@ -149,11 +198,16 @@ impl DetPolynomials {
         // Q_io = w_iᵀ adj(A₁₁) w_o with w_i = (1, 0, −1), w_o = (0, 1, −1).
         let q_io = combine(&[(1.0, &adj12), (-1.0, &adj13), (-1.0, &adj23), (1.0, &adj33)]);
         let x_cross = combine(&[(av, &product(&product(&k_inner, &k_outer)[..3], &q_io[..5]))]);
+        let delta = WithDerivative::in_s(&delta, omega);
+        let a_inner = WithDerivative::in_s(&a_inner, omega);
+        let a_outer = WithDerivative::in_s(&a_outer, omega);
+        let b = WithDerivative::in_s(&b_poly, omega);
         Self {
-            delta: WithDerivative::in_s(&delta, omega),
-            a_inner: WithDerivative::in_s(&a_inner, omega),
-            a_outer: WithDerivative::in_s(&a_outer, omega),
-            b: WithDerivative::in_s(&b_poly, omega),
+            side_by_side: SideBySide::new([&delta, &a_inner, &a_outer, &b]),
+            delta,
+            a_inner,
+            a_outer,
+            b,
             x_cross: WithDerivative::in_s(&x_cross, omega).value,
             p_inner: [1.0 + av * m.ki, av * m.ci * omega],
             p_outer: [1.0 + av * m.ko, av * m.co * omega],
@@ -161,17 +215,25 @@ impl DetPolynomials {
     }
 
     /// det A/c² and its derivative d/ds (c held constant) at s, given the
-    /// scaled delay factor ê = βe^{−2πs}/c and u = 1/c.
-    #[inline(always)]
+    /// scaled delay factor ê = βe^{−2πs}/c and u = 1/c. The four
+    /// polynomials are summed side by side in vectors of the CPU's widest
+    /// kind (pulp's dispatch), each in the order of one-by-one sums and
+    /// without fused multiply-adds, so the bits are the same on every
+    /// machine and those of [`Self::log_derivatives_at`].
     pub(crate) fn at(&self, s: Complex64, e: Complex64, u: f64) -> (Complex64, Complex64) {
+        pulp::Arch::new().dispatch(PointKernel { polynomials: self, s, e, u })
+    }
+
+    /// [`Self::at`] on the instruction set the caller was compiled for.
+    #[inline(always)]
+    fn at_inlined(&self, s: Complex64, e: Complex64, u: f64) -> (Complex64, Complex64) {
         let s2 = s * s;
         let s3 = s2 * s;
         let s4 = s2 * s2;
         let powers = [Complex64::new(1.0, 0.0), s, s2, s3, s4, s4 * s, s3 * s3];
-        let (delta, ddelta) = self.delta.at(&powers);
-        let (a_i, da_i) = self.a_inner.at(&powers);
-        let (a_o, da_o) = self.a_outer.at(&powers);
-        let (b, db) = self.b.at(&powers);
+        let [re, im, dre, dim] = self.side_by_side.at(&powers);
+        let lane = |k: usize| (Complex64::new(re[k], im[k]), Complex64::new(dre[k], dim[k]));
+        let ((delta, ddelta), (a_i, da_i), (a_o, da_o), (b, db)) = (lane(0), lane(1), lane(2), lane(3));
         let p_i = s * self.p_inner[1] + self.p_inner[0];
         let p_o = s * self.p_outer[1] + self.p_outer[0];
         // t = u − ê·P and dt/ds = ê·(2πP − P') (dê/ds = −2πê).
@@ -292,6 +354,23 @@ impl DetPolynomials {
         let mut kernel = SegmentKernel::new(self, points);
         pulp::Arch::new().dispatch(&mut kernel);
         kernel.write_log_derivatives(out);
+    }
+}
+
+/// The inputs of one [`DetPolynomials::at`].
+struct PointKernel<'a> {
+    polynomials: &'a DetPolynomials,
+    s: Complex64,
+    e: Complex64,
+    u: f64,
+}
+
+impl pulp::WithSimd for PointKernel<'_> {
+    type Output = (Complex64, Complex64);
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        self.polynomials.at_inlined(self.s, self.e, self.u)
     }
 }
 
@@ -504,6 +583,34 @@ mod tests {
             let single = df / f;
             assert_eq!(value.re.to_bits(), single.re.to_bits(), "node {j}");
             assert_eq!(value.im.to_bits(), single.im.to_bits(), "node {j}");
+        }
+    }
+
+    /// The four polynomials summed side by side give the bits of each
+    /// summed on its own, and a single evaluation gives the same bits on
+    /// the scalar instruction set as on the dispatched one.
+    #[test]
+    fn side_by_side_sums_give_the_bits_of_one_by_one_sums() {
+        let (polynomials, nodes, points) = segment();
+        let bits = |z: Complex64| [z.re.to_bits(), z.im.to_bits()];
+        for (j, &s) in nodes.iter().enumerate() {
+            let powers = [Complex64::new(1.0, 0.0), s, s * s, s * s * s, s * s * s * s, s.powu(5), s.powu(6)];
+            let [re, im, dre, dim] = polynomials.side_by_side.at(&powers);
+            let one_by_one = [&polynomials.delta, &polynomials.a_inner, &polynomials.a_outer, &polynomials.b];
+            for (lane, polynomial) in one_by_one.into_iter().enumerate() {
+                let (value, derivative) = polynomial.at(&powers);
+                assert_eq!(bits(value), bits(Complex64::new(re[lane], im[lane])), "node {j}, lane {lane}");
+                assert_eq!(
+                    bits(derivative),
+                    bits(Complex64::new(dre[lane], dim[lane])),
+                    "node {j}, lane {lane}"
+                );
+            }
+            let e = Complex64::new(points.e.re[j], points.e.im[j]);
+            let kernel = PointKernel { polynomials: &polynomials, s, e, u: points.u[j] };
+            let (f, df) = pulp::Simd::vectorize(pulp::Scalar, kernel);
+            let (dispatched_f, dispatched_df) = polynomials.at(s, e, points.u[j]);
+            assert_eq!((bits(f), bits(df)), (bits(dispatched_f), bits(dispatched_df)), "node {j}");
         }
     }
 

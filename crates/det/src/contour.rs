@@ -289,19 +289,17 @@ const NODE_WEIGHTS: [(f64, f64); NODES] = {
     weights
 };
 
-/// The real weights of one node in the sums Fₙ of
-/// [`SegmentSamples::leading_moments`]: wₖ·xⁿ and (wₖ − w_g)·xⁿ for
-/// n < ERROR_MOMENTS, x the node's abscissa on [−1, 1].
-#[derive(Debug, Clone, Copy)]
-struct MomentWeights {
-    kronrod: [f64; ERROR_MOMENTS],
-    difference: [f64; ERROR_MOMENTS],
-}
+/// The parts of a segment's values side by side (re, im of the centre, re,
+/// im of the next node, …) in groups of four, the last zero-padded.
+const GROUPS: usize = (2 * NODES).div_ceil(4);
 
-/// [`MomentWeights`] of the nodes, in the order of [`SegmentSamples::values`].
-const MOMENT_WEIGHTS: [MomentWeights; NODES] = {
-    let mut weights =
-        [MomentWeights { kronrod: [0.0; ERROR_MOMENTS], difference: [0.0; ERROR_MOMENTS] }; NODES];
+/// The real weights of the sums Fₙ of [`SegmentSamples::leading_moments`],
+/// one row per sum, on the grouped parts of a segment's values: row
+/// n < ERROR_MOMENTS holds wₖ·xⁿ, row ERROR_MOMENTS + n (wₖ − w_g)·xⁿ, for
+/// the node's abscissa x on [−1, 1], each weight twice (for re and im) and
+/// zero on the padding.
+const SUM_WEIGHTS: [[[f64; 4]; GROUPS]; RULE_SUMS] = {
+    let mut weights = [[[0.0; 4]; GROUPS]; RULE_SUMS];
     let mut i = 0;
     while i < NODES {
         let (wk, wg) = NODE_WEIGHTS[i];
@@ -312,11 +310,15 @@ const MOMENT_WEIGHTS: [MomentWeights; NODES] = {
         } else {
             SEGMENT_ABSCISSAE[(i - 1) / 2]
         };
+        let (group, lane) = (i / 2, 2 * (i % 2));
         let mut power = 1.0;
         let mut n = 0;
         while n < ERROR_MOMENTS {
-            weights[i].kronrod[n] = wk * power;
-            weights[i].difference[n] = (wk - wg) * power;
+            let (kronrod, difference) = (wk * power, (wk - wg) * power);
+            weights[n][group][lane] = kronrod;
+            weights[n][group][lane + 1] = kronrod;
+            weights[ERROR_MOMENTS + n][group][lane] = difference;
+            weights[ERROR_MOMENTS + n][group][lane + 1] = difference;
             power *= x;
             n += 1;
         }
@@ -324,6 +326,58 @@ const MOMENT_WEIGHTS: [MomentWeights; NODES] = {
     }
     weights
 };
+
+/// Number of real-weighted sums of a segment: Fₙ of the Kronrod rule and
+/// of the Kronrod-minus-Gauss difference, n < ERROR_MOMENTS.
+const RULE_SUMS: usize = 2 * ERROR_MOMENTS;
+
+/// The sums Fₙ = Σ w·xⁿ·f of a segment's values `values`
+/// ([`SUM_WEIGHTS`]), Kronrod then difference.
+///
+/// Each sum is taken in four lanes (the re and im parts of the
+/// even-numbered nodes, then of the odd-numbered ones), node after node,
+/// and the lanes are added last: a fixed order, so the vectors of whatever
+/// width the CPU offers (pulp's dispatch) give the same bits.
+fn rule_sums(values: &[Complex64; NODES]) -> [Complex64; RULE_SUMS] {
+    let mut kernel = RuleSumsKernel { parts: [[0.0; 4]; GROUPS], lanes: [[0.0; 4]; RULE_SUMS] };
+    for (i, value) in values.iter().enumerate() {
+        let (group, lane) = (i / 2, 2 * (i % 2));
+        kernel.parts[group][lane] = value.re;
+        kernel.parts[group][lane + 1] = value.im;
+    }
+    pulp::Arch::new().dispatch(&mut kernel);
+    kernel.lanes.map(|lanes| Complex64::new(lanes[0] + lanes[2], lanes[1] + lanes[3]))
+}
+
+/// Inputs and lane sums of [`rule_sums`].
+struct RuleSumsKernel {
+    parts: [[f64; 4]; GROUPS],
+    lanes: [[f64; 4]; RULE_SUMS],
+}
+
+impl pulp::WithSimd for &mut RuleSumsKernel {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) {
+        // Lanes in locals, whole groups at a time: the compiler keeps each
+        // row in one vector register.
+        let mut lanes = [[0.0; 4]; RULE_SUMS];
+        for group in 0..GROUPS {
+            let parts = self.parts[group];
+            for row in 0..RULE_SUMS {
+                let (sum, weights) = (lanes[row], SUM_WEIGHTS[row][group]);
+                lanes[row] = [
+                    sum[0] + weights[0] * parts[0],
+                    sum[1] + weights[1] * parts[1],
+                    sum[2] + weights[2] * parts[2],
+                    sum[3] + weights[3] * parts[3],
+                ];
+            }
+        }
+        self.lanes = lanes;
+    }
+}
 
 /// One accepted segment of an edge: its end points and f'/f(z)·(b − a)/(4πi)
 /// at the rule's nodes, in the order centre, then (mid − h·x_j, mid + h·x_j)
@@ -335,10 +389,15 @@ struct SegmentSamples {
     /// Bisections of the edge that gave this segment (0: the whole edge).
     depth: u32,
     values: [Complex64; NODES],
+    /// [`rule_sums`] of `values`, which do not depend on the contour: a
+    /// neighbour reusing the segment only moves them to its own centre.
+    sums: [Complex64; RULE_SUMS],
 }
 
 impl SegmentSamples {
-    /// The same samples for the segment traversed b → a.
+    /// The same samples for the segment traversed b → a. The node at x
+    /// takes the negated value of the node at −x, so Fₙ becomes
+    /// −(−1)ⁿ·Fₙ, exactly.
     fn reversed(&self) -> Self {
         let mut values = [Complex64::default(); NODES];
         values[0] = -self.values[0];
@@ -346,7 +405,13 @@ impl SegmentSamples {
             values[1 + 2 * j] = -self.values[2 + 2 * j];
             values[2 + 2 * j] = -self.values[1 + 2 * j];
         }
-        Self { a: self.b, b: self.a, depth: self.depth, values }
+        let mut sums = self.sums;
+        for (k, sum) in sums.iter_mut().enumerate() {
+            if (k % ERROR_MOMENTS).is_multiple_of(2) {
+                *sum = -*sum;
+            }
+        }
+        Self { a: self.b, b: self.a, depth: self.depth, values, sums }
     }
 
     /// The node points, in the order of `values`.
@@ -367,36 +432,30 @@ impl SegmentSamples {
     ///
     /// On the segment ζ = ζ_m + η·x with ζ_m the normalised midpoint and η
     /// the normalised half-length, so Σ w·f·ζᵏ = Σₙ C(k, n)·ζ_mᵏ⁻ⁿ·ηⁿ·Fₙ
-    /// with the real-weighted sums Fₙ = Σ w·xⁿ·f ([`MOMENT_WEIGHTS`]): a
-    /// node costs six real-by-complex products instead of the powers of ζ.
+    /// with the real-weighted sums Fₙ = Σ w·xⁿ·f ([`rule_sums`]), taken
+    /// once when the segment is sampled: they do not depend on the centre,
+    /// so a neighbour reusing the segment pays only for this step.
     fn leading_moments(&self, center: Complex64, scale: f64) -> ([Complex64; ERROR_MOMENTS], f64) {
         // Fₙ of the Kronrod rule and of the Kronrod-minus-Gauss difference.
-        let mut kronrod_sums = [Complex64::default(); ERROR_MOMENTS];
-        let mut difference_sums = [Complex64::default(); ERROR_MOMENTS];
-        for (value, weights) in self.values.iter().zip(&MOMENT_WEIGHTS) {
-            for n in 0..ERROR_MOMENTS {
-                kronrod_sums[n] += value * weights.kronrod[n];
-                difference_sums[n] += value * weights.difference[n];
-            }
-        }
+        let (kronrod_sums, difference_sums) = self.sums.split_at(ERROR_MOMENTS);
         let inv_scale = 1.0 / scale;
         let zeta_mid = (0.5 * (self.a + self.b) - center) * inv_scale;
         let eta = 0.5 * (self.b - self.a) * inv_scale;
-        let from_sums = |f: &[Complex64; ERROR_MOMENTS]| {
+        let from_sums = |f: &[Complex64]| {
             [
                 f[0],
                 zeta_mid * f[0] + eta * f[1],
                 zeta_mid * (zeta_mid * f[0] + 2.0 * eta * f[1]) + eta * eta * f[2],
             ]
         };
-        let kronrod = from_sums(&kronrod_sums);
-        let differences = from_sums(&difference_sums);
+        let kronrod = from_sums(kronrod_sums);
+        let differences = from_sums(difference_sums);
         // Error of moment k relative to the size r^k of ζ^k on the segment,
         // with QUADPACK's estimate min(d, (200 d)^1.5) for the Kronrod result
         // given the Gauss–Kronrod difference d (Piessens et al., 1983).
-        let r = ((self.a - center) / scale)
+        let r = ((self.a - center) * inv_scale)
             .norm_sqr()
-            .max(((self.b - center) / scale).norm_sqr())
+            .max(((self.b - center) * inv_scale).norm_sqr())
             .max(1.0)
             .sqrt();
         let mut size = 1.0;
@@ -464,20 +523,32 @@ impl EdgeLayout {
     /// not describe a division.
     fn segments(&self, a: Complex64, b: Complex64) -> Vec<(Complex64, Complex64, u32)> {
         let whole = || vec![(a, b, 0)];
+        if self.depths.len() <= 1 {
+            // The whole edge (most edges), or no layout.
+            return whole();
+        }
         let mut segments = Vec::with_capacity(self.depths.len());
         let mut leaves = self.depths.iter().peekable();
-        // Depth-first, first half first: leaves come out in order.
-        let mut stack = vec![(a, b, 0u32)];
-        while let Some((sa, sb, depth)) = stack.pop() {
+        // Depth-first, first half first: leaves come out in order. The
+        // stack holds at most one more entry than the depth reached; a
+        // layout deeper than DEEPEST (only with a `max_depth` above it)
+        // gives the whole edge.
+        const DEEPEST: usize = 14;
+        let mut stack = [(a, b, 0u32); DEEPEST + 2];
+        let mut len = 1;
+        while len > 0 {
+            len -= 1;
+            let (sa, sb, depth) = stack[len];
             match leaves.peek() {
                 Some(&&leaf) if leaf == depth => {
                     segments.push((sa, sb, depth));
                     leaves.next();
                 }
-                Some(&&leaf) if leaf > depth => {
+                Some(&&leaf) if leaf > depth && (leaf as usize) <= DEEPEST => {
                     let mid = 0.5 * (sa + sb);
-                    stack.push((mid, sb, depth + 1));
-                    stack.push((sa, mid, depth + 1));
+                    stack[len] = (mid, sb, depth + 1);
+                    stack[len + 1] = (sa, mid, depth + 1);
+                    len += 2;
                 }
                 _ => return whole(),
             }
@@ -494,14 +565,25 @@ impl EdgeQuadrature {
     /// level coarser (the deepest pairs of sibling segments merged), so that
     /// a division needed near one speed is given up again further on.
     pub fn layout(&self) -> EdgeLayout {
-        let depths: Vec<u32> = self.segments.iter().map(|s| s.depth).collect();
-        if self.bisected {
-            return EdgeLayout { depths, clean: 0 };
-        }
-        if self.clean + 1 < COARSEN_AFTER {
-            return EdgeLayout { depths, clean: self.clean + 1 };
-        }
-        EdgeLayout { depths: coarsened(&depths), clean: 0 }
+        let mut layout = EdgeLayout::default();
+        self.update_layout(&mut layout);
+        layout
+    }
+
+    /// Overwrites `layout` with [`Self::layout`], reusing its storage (a
+    /// sweep keeps one layout per edge of every strip and updates it at
+    /// each speed).
+    pub fn update_layout(&self, layout: &mut EdgeLayout) {
+        layout.depths.clear();
+        layout.depths.extend(self.segments.iter().map(|s| s.depth));
+        layout.clean = if self.bisected {
+            0
+        } else if self.clean + 1 < COARSEN_AFTER {
+            self.clean + 1
+        } else {
+            coarsen(&mut layout.depths);
+            0
+        };
     }
 
     /// The same quadrature for the edge traversed end → start.
@@ -527,32 +609,34 @@ pub fn integrate<F: LogDerivative + ?Sized>(
     integrate_sharing(f, contour, options, evaluations, ContourReuse::default()).map(|(ints, _)| ints)
 }
 
-/// `depths` (the leaves of a bisection tree, in order) with the deepest
-/// pairs of sibling leaves merged into their parents.
-fn coarsened(depths: &[u32]) -> Vec<u32> {
-    let Some(&deepest) = depths.iter().max() else { return Vec::new() };
+/// Merges the deepest pairs of sibling leaves of `depths` (the leaves of a
+/// bisection tree, in order) into their parents.
+fn coarsen(depths: &mut Vec<u32>) {
+    let Some(&deepest) = depths.iter().max() else { return };
     if deepest == 0 {
-        return depths.to_vec();
+        return;
     }
     // Two leaves at the deepest level that follow each other are siblings
-    // when the first starts at an even position of that level.
-    let mut out = Vec::with_capacity(depths.len());
+    // when the first starts at an even position of that level. The merged
+    // list is written over the front of the list as it is read.
+    let mut written = 0;
     let mut position: u64 = 0; // in units of the deepest level's segments
     let mut i = 0;
     while i < depths.len() {
         let d = depths[i];
         let width = 1u64 << (deepest - d);
         if d == deepest && position.is_multiple_of(2) && depths.get(i + 1) == Some(&deepest) {
-            out.push(deepest - 1);
+            depths[written] = deepest - 1;
             position += 2;
             i += 2;
         } else {
-            out.push(d);
+            depths[written] = d;
             position += width;
             i += 1;
         }
+        written += 1;
     }
-    out
+    depths.truncate(written);
 }
 
 /// What the quadrature of a rectangle can take from earlier ones.
@@ -588,7 +672,7 @@ pub fn integrate_sharing<F: LogDerivative + ?Sized>(
     let perimeter = 2.0 * (contour.width() + contour.height());
     let accept = |seg: &SegmentSamples| {
         let (moments, e) = seg.leading_moments(center, scale);
-        (e <= options.tolerance * (seg.b - seg.a).norm() / perimeter).then_some((moments, e))
+        (e <= options.tolerance * length(seg.b - seg.a) / perimeter).then_some((moments, e))
     };
     let mut total = EdgeSums::default();
     let mut edges = Vec::with_capacity(4);
@@ -637,6 +721,18 @@ pub fn integrate_sharing<F: LogDerivative + ?Sized>(
         moments[ERROR_MOMENTS..=order].copy_from_slice(&all[ERROR_MOMENTS..=order]);
     }
     Ok((ContourIntegrals { contour: *contour, center, scale, count, moments, error }, edges))
+}
+
+/// |d|, without the cost of `hypot` for the horizontal and vertical
+/// segments of a rectangle's edges (the same value: hypot(x, 0) = |x|).
+fn length(d: Complex64) -> f64 {
+    if d.im == 0.0 {
+        d.re.abs()
+    } else if d.re == 0.0 {
+        d.im.abs()
+    } else {
+        d.norm()
+    }
 }
 
 /// Leading moments and error estimate of an accepted segment.
@@ -715,20 +811,29 @@ fn sample_segment<F: LogDerivative + ?Sized>(
     // dz/(2πi) = half·dx/(2πi).
     let jacobian = 0.5 * (b - a) / Complex64::new(0.0, std::f64::consts::TAU);
     let bound_squared = bound * bound;
-    let mut seg = SegmentSamples { a, b, depth, values: [Complex64::default(); NODES] };
-    let nodes = seg.nodes();
-    f.segment_log_derivatives(0.5 * (a + b), 0.5 * (b - a), &mut seg.values);
+    let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
+    let mut seg = SegmentSamples {
+        a,
+        b,
+        depth,
+        values: [Complex64::default(); NODES],
+        sums: [Complex64::default(); RULE_SUMS],
+    };
+    f.segment_log_derivatives(mid, half, &mut seg.values);
     *evaluations += NODES;
-    for (value, z) in seg.values.iter_mut().zip(nodes) {
+    for (i, value) in seg.values.iter_mut().enumerate() {
         let l = *value;
+        // The node itself only for the error.
+        let node = || segment_nodes(mid, half)[i];
         if !(l.re.is_finite() && l.im.is_finite()) {
-            return Err((z, l.re.is_infinite() || l.im.is_infinite()));
+            return Err((node(), l.re.is_infinite() || l.im.is_infinite()));
         }
         if l.norm_sqr() > bound_squared {
-            return Err((z, true));
+            return Err((node(), true));
         }
         *value = l * jacobian;
     }
+    seg.sums = rule_sums(&seg.values);
     Ok(seg)
 }
 
@@ -808,6 +913,12 @@ mod tests {
         }
     }
 
+    fn coarsened(depths: &[u32]) -> Vec<u32> {
+        let mut depths = depths.to_vec();
+        coarsen(&mut depths);
+        depths
+    }
+
     #[test]
     fn coarsening_merges_the_deepest_siblings() {
         assert_eq!(coarsened(&[0]), vec![0]);
@@ -850,6 +961,13 @@ mod tests {
         for bad in [vec![1], vec![1, 1, 1], vec![2, 1]] {
             assert_eq!(EdgeLayout { depths: bad, clean: 0 }.segments(a, b), vec![(a, b, 0)]);
         }
+        // Divisions down to depth 14 are rebuilt; deeper ones (possible
+        // only with a larger `max_depth`) fall back to the whole edge.
+        let chain = |deepest: u32| EdgeLayout { depths: (1..=deepest).chain([deepest]).collect(), clean: 0 };
+        let deep = chain(14).segments(a, b);
+        assert_eq!(deep.len(), 15);
+        assert_eq!((deep[0].0, deep[14].1, deep[14].2), (a, b, 14));
+        assert_eq!(chain(15).segments(a, b), vec![(a, b, 0)]);
     }
 
     /// Counts and moments from a contour started on a finer division than

@@ -99,27 +99,29 @@ pub fn classify(matrix: &CharacteristicMatrix, roots: &[Complex64]) -> Vec<Branc
 /// Labels read at ε = 1 (every root plain): thermal where the loop factor
 /// is small, the phases deciding in- and anti-phase ([`phase_labels`]).
 fn fast_labels(matrix: &CharacteristicMatrix, roots: &[Complex64], looks: &[Look]) -> Vec<Branch> {
-    let thermal: Vec<bool> = looks.iter().map(|l| l.loop_factor <= THERMAL_CLEAR).collect();
-    phase_labels(matrix, roots, &thermal)
+    phase_labels(matrix, roots, |i| looks[i].loop_factor <= THERMAL_CLEAR)
 }
 
-/// In- and anti-phase labels of the thermal roots (`thermal[i]`) by their
+/// In- and anti-phase labels of the thermal roots (`thermal(i)`) by their
 /// face phases at ε = 1, the others mechanical: of a pair, the root whose
 /// u_o is further from u_i in phase is anti-phase; otherwise each thermal
 /// root by its own phase (|∠(u_o/u_i)| > 90° anti-phase).
-fn phase_labels(matrix: &CharacteristicMatrix, roots: &[Complex64], thermal: &[bool]) -> Vec<Branch> {
-    let indices: Vec<usize> = (0..thermal.len()).filter(|&i| thermal[i]).collect();
-    let mut branches = vec![Branch::Mechanical; thermal.len()];
+fn phase_labels(
+    matrix: &CharacteristicMatrix,
+    roots: &[Complex64],
+    thermal: impl Fn(usize) -> bool,
+) -> Vec<Branch> {
+    let mut branches = vec![Branch::Mechanical; roots.len()];
     let face_phase = |i: usize| matrix.face_phase_deg(roots[i]);
-    let opposition = |i: usize| face_phase(i).abs();
-    match indices.as_slice() {
-        [i, j] => {
-            let (anti, inphase) = if opposition(*i) >= opposition(*j) { (*i, *j) } else { (*j, *i) };
+    let mut thermal_roots = (0..roots.len()).filter(|&i| thermal(i));
+    match (thermal_roots.next(), thermal_roots.next(), thermal_roots.next()) {
+        (Some(i), Some(j), None) => {
+            let (anti, inphase) = if face_phase(i).abs() >= face_phase(j).abs() { (i, j) } else { (j, i) };
             branches[anti] = Branch::AntiPhase;
             branches[inphase] = Branch::InPhase;
         }
-        several => {
-            for &i in several {
+        _ => {
+            for i in (0..roots.len()).filter(|&i| thermal(i)) {
                 branches[i] = by_phase(face_phase(i));
             }
         }
@@ -154,7 +156,7 @@ pub fn continued_labels(matrix: &CharacteristicMatrix, roots: &[Complex64], weak
         .iter()
         .map(|end| end.as_ref().is_some_and(|(weak, s)| Look::of(weak, *s).loop_factor <= THERMAL_CLEAR))
         .collect();
-    let mut labels = phase_labels(matrix, roots, &thermal);
+    let mut labels = phase_labels(matrix, roots, |i| thermal[i]);
     for (label, end) in labels.iter_mut().zip(&ends) {
         if end.is_none() {
             *label = Branch::Unlabelled;

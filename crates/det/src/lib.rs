@@ -219,23 +219,29 @@ impl<'a> StripSolver<'a> {
         hints: &[Complex64],
         layouts: &[contour::EdgeLayout],
     ) -> Result<StripSolution, DetError> {
-        Ok(self.solve_labelled_from(hot_spots, hints, layouts)?.with_modes(self.matrix))
+        Ok(self.solve_labelled_from(hot_spots, hints, layouts.to_vec())?.with_modes(self.matrix))
     }
 
     /// As [`Self::solve_from`] without the complex modes: the labels need
     /// only the face phases ([`CharacteristicMatrix::face_phase_deg`]), so
-    /// a sweep, which keeps roots and labels, forms no null vector.
+    /// a sweep, which keeps roots and labels, forms no null vector. The
+    /// `layouts` are taken by value and the strip's own come back in the
+    /// same storage ([`StripSolution::layouts`]): a sweep passes each
+    /// strip's layouts from one speed to the next without allocating.
     pub fn solve_labelled_from(
         &mut self,
         hot_spots: u32,
         hints: &[Complex64],
-        layouts: &[contour::EdgeLayout],
+        mut layouts: Vec<contour::EdgeLayout>,
     ) -> Result<LabelledStrip, DetError> {
         let region = Region::strip(hot_spots, self.sigma_range.0, self.sigma_range.1)?;
-        let shared: Vec<contour::EdgeQuadrature> = self.last_top.take().into_iter().collect();
-        let reuse = contour::ContourReuse { shared: &shared, layouts };
+        let shared = self.last_top.take();
+        let reuse = contour::ContourReuse { shared: shared.as_slice(), layouts: &layouts };
         let (set, mut edges) = find_roots_sharing(self.matrix, &region, hints, self.options, reuse);
-        let layouts = edges.iter().map(contour::EdgeQuadrature::layout).collect();
+        layouts.resize_with(edges.len(), contour::EdgeLayout::default);
+        for (layout, edge) in layouts.iter_mut().zip(&edges) {
+            edge.update_layout(layout);
+        }
         // Edge::ALL order: bottom, right, top, left.
         self.last_top = (edges.len() == 4).then(|| edges.swap_remove(2));
         let branches = classify(self.matrix, &set.roots);

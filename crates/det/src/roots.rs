@@ -285,9 +285,7 @@ impl<F: LogDerivative + ?Sized> Solver<'_, F> {
         }
         let mut found = Vec::new();
         if ints.count <= MAX_MOMENT {
-            let inside: Vec<Complex64> =
-                hints.iter().copied().filter(|&h| ints.contour.contains(h)).collect();
-            match self.locate(ints, &inside) {
+            match self.locate(ints, hints) {
                 Ok(roots) => return CellOutcome { roots, failure: None },
                 Err(partial) => found = partial,
             }
@@ -316,10 +314,11 @@ impl<F: LogDerivative + ?Sized> Solver<'_, F> {
         let mut found: Vec<Complex64> = Vec::with_capacity(ints.count);
         // Newton may wander a little outside the contour before it settles.
         let allowed = ints.contour.grown(0.25 * ints.scale);
-        self.polish(ints, hints, &allowed, &mut found);
+        let inside = hints.iter().copied().filter(|&h| ints.contour.contains(h));
+        self.polish(ints, inside, &allowed, &mut found);
         if found.len() < ints.count {
             let Some(seeds) = moment_seeds(ints) else { return Err(found) };
-            self.polish(ints, &seeds, &allowed, &mut found);
+            self.polish(ints, seeds, &allowed, &mut found);
         }
         if found.len() == ints.count && power_sums_match(ints, &found, self.options.power_sum_tolerance) {
             Ok(found)
@@ -331,11 +330,11 @@ impl<F: LogDerivative + ?Sized> Solver<'_, F> {
     fn polish(
         &mut self,
         ints: &ContourIntegrals,
-        seeds: &[Complex64],
+        seeds: impl IntoIterator<Item = Complex64>,
         allowed: &Region,
         found: &mut Vec<Complex64>,
     ) {
-        for &seed in seeds {
+        for seed in seeds {
             if found.len() == ints.count {
                 return;
             }

@@ -66,6 +66,16 @@ impl AtomicFile {
         self.writer.as_mut().expect("an uncommitted AtomicFile has its writer")
     }
 
+    /// Flushes and syncs what was written so far, so that a later
+    /// [`Self::commit`] has little left to sync: a caller can let the disk
+    /// catch up on another thread while it computes.
+    pub fn sync(&mut self) -> Result<(), IoError> {
+        let error = |source| IoError::Write { path: self.path.clone(), source };
+        let writer = self.writer.as_mut().expect("an uncommitted AtomicFile has its writer");
+        writer.flush().map_err(error)?;
+        writer.get_ref().sync_all().map_err(error)
+    }
+
     /// Flushes, syncs and renames the file into place.
     pub fn commit(mut self) -> Result<(), IoError> {
         let error = |source| IoError::Write { path: self.path.clone(), source };
@@ -132,6 +142,21 @@ fn write_renamed(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A file synced while being written keeps what follows, and still
+    /// appears only at the commit.
+    #[test]
+    fn syncs_before_the_commit() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("out.csv");
+        let mut file = AtomicFile::create(&path).unwrap();
+        file.writer().write_all(b"head,").unwrap();
+        file.sync().unwrap();
+        file.writer().write_all(b"tail").unwrap();
+        assert!(!path.exists());
+        file.commit().unwrap();
+        assert_eq!(fs::read(&path).unwrap(), b"head,tail");
+    }
 
     #[test]
     fn writes_and_replaces() {

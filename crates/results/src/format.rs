@@ -6,11 +6,54 @@
 use judder_model::Branch;
 use serde::{Deserialize, Deserializer, Serializer};
 
-/// Shortest round-trip text of `x`, by Ryū: plain decimals from 1e-5 to
-/// below 1e16, an exponent outside (`1e-7`, `1.5e16`). About 3× faster
-/// than `{:?}`, which matters for the rows of a big sweep.
-pub fn write_shortest(x: f64, buffer: &mut ryu::Buffer) -> &str {
+/// A buffer for the shortest round-trip text of floats ([`Self::format`]).
+pub struct Shortest {
+    digits: zmij::Buffer,
+    /// The text with an exponent's "+" dropped (`1e16`, not `1e+16`).
+    unsigned_exponent: [u8; 32],
+}
+
+impl Default for Shortest {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Shortest {
+    /// An empty buffer.
+    pub fn new() -> Self {
+        Self { digits: zmij::Buffer::new(), unsigned_exponent: [0; 32] }
+    }
+
+    /// Shortest round-trip text of `x`: plain decimals from 1e-5 to below
+    /// 1e16, an exponent outside (`1e-7`, `1.5e16`); `NaN`, `inf`, `-inf`.
+    /// By Żmij (zmij, ~1.8× faster than Ryū, which matters for the rows of a
+    /// big sweep), with Ryū's text: zmij writes a positive exponent with a
+    /// sign (`1e+16`), which is dropped; the texts are otherwise the same
+    /// (test `zmij_gives_the_text_of_ryu`).
+    pub fn format(&mut self, x: f64) -> &str {
+        let text = self.digits.format(x);
+        // Only |x| ≥ 1e16 (and ±inf) is written with a positive exponent.
+        if x.is_nan() || x.abs() < 1e16 {
+            return text;
+        }
+        let Some(plus) = text.bytes().position(|b| b == b'+') else { return text };
+        let (mantissa, exponent) = (&text.as_bytes()[..plus], &text.as_bytes()[plus + 1..]);
+        let length = mantissa.len() + exponent.len();
+        self.unsigned_exponent[..mantissa.len()].copy_from_slice(mantissa);
+        self.unsigned_exponent[mantissa.len()..length].copy_from_slice(exponent);
+        std::str::from_utf8(&self.unsigned_exponent[..length]).expect("float text is ASCII")
+    }
+}
+
+/// Shortest round-trip text of `x` ([`Shortest::format`]).
+pub fn write_shortest(x: f64, buffer: &mut Shortest) -> &str {
     buffer.format(x)
+}
+
+/// Appends [`write_shortest`] of `x` to `out`.
+pub fn append_shortest(out: &mut Vec<u8>, x: f64) {
+    out.extend_from_slice(Shortest::new().format(x).as_bytes());
 }
 
 /// serde `with` module: an f64 as its shortest round-trip text.
@@ -19,7 +62,7 @@ pub mod shortest {
 
     /// Serialises `x` as a string field (a plain number in CSV).
     pub fn serialize<S: Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
-        s.serialize_str(write_shortest(*x, &mut ryu::Buffer::new()))
+        s.serialize_str(write_shortest(*x, &mut Shortest::new()))
     }
 
     /// Reads a finite number.
@@ -40,7 +83,7 @@ pub mod shortest_option {
     /// Serialises `Some(x)` as its shortest text, `None` as an empty field.
     pub fn serialize<S: Serializer>(x: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
         match x {
-            Some(x) => s.serialize_str(write_shortest(*x, &mut ryu::Buffer::new())),
+            Some(x) => s.serialize_str(write_shortest(*x, &mut Shortest::new())),
             None => s.serialize_str(""),
         }
     }
@@ -67,13 +110,27 @@ pub mod branch_name {
         s.serialize_str(b.name())
     }
 
-    /// Reads a branch name.
+    /// Reads a branch name, without copying it (a checkpoint holds one per
+    /// root).
     pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Branch, D::Error> {
-        let text = <std::borrow::Cow<'de, str>>::deserialize(d)?;
-        Branch::from_name(&text).ok_or_else(|| {
-            let names: Vec<&str> = Branch::ALL.iter().map(|b| b.name()).collect();
-            serde::de::Error::custom(format!("unknown branch {text:?} (one of {})", names.join(", ")))
-        })
+        d.deserialize_str(BranchVisitor)
+    }
+
+    struct BranchVisitor;
+
+    impl serde::de::Visitor<'_> for BranchVisitor {
+        type Value = Branch;
+
+        fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            f.write_str("a branch name")
+        }
+
+        fn visit_str<E: serde::de::Error>(self, text: &str) -> Result<Branch, E> {
+            Branch::from_name(text).ok_or_else(|| {
+                let names: Vec<&str> = Branch::ALL.iter().map(|b| b.name()).collect();
+                E::custom(format!("unknown branch {text:?} (one of {})", names.join(", ")))
+            })
+        }
     }
 }
 
@@ -140,9 +197,39 @@ mod tests {
             (-3.3e-308, "-3.3e-308"),
         ];
         for (x, want) in cases {
-            let text = write_shortest(x, &mut ryu::Buffer::new()).to_owned();
+            let text = write_shortest(x, &mut Shortest::new()).to_owned();
             assert_eq!(text, want);
             assert_eq!(text.parse::<f64>().unwrap().to_bits(), x.to_bits());
         }
+    }
+
+    /// The file text of floats is Ryū's: zmij (with the exponent's "+"
+    /// dropped) gives the same bytes on random bit patterns, on the sizes
+    /// found in result files (1e-9..1e5, either sign) and on grid-like short
+    /// decimals. A zmij release that changed its text would fail here.
+    #[test]
+    fn zmij_gives_the_text_of_ryu() {
+        let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let (mut shortest, mut ryu) = (Shortest::new(), ryu::Buffer::new());
+        let mut compared = 0;
+        for _ in 0..300_000 {
+            let unit = (next() >> 11) as f64 / (1u64 << 53) as f64;
+            let sign = if next() & 1 == 0 { 1.0 } else { -1.0 };
+            let grid = (next() % 10_000_000) as f64 / 100.0;
+            for x in [f64::from_bits(next()), sign * 10f64.powf(-9.0 + 14.0 * unit), grid] {
+                assert_eq!(shortest.format(x), ryu.format(x), "{x:e}");
+                compared += 1;
+            }
+        }
+        for x in [1e16, 1.5e16, 9.999999999999998e15, 1e-5, 9.99e-6, 5e-324, f64::MAX, -1e300, f64::NAN] {
+            assert_eq!(shortest.format(x), ryu.format(x), "{x:e}");
+        }
+        assert_eq!(compared, 900_000);
     }
 }

@@ -126,7 +126,7 @@ impl StudyRow {
 }
 
 fn number(x: f64) -> String {
-    crate::format::write_shortest(x, &mut ryu::Buffer::new()).to_owned()
+    crate::format::write_shortest(x, &mut crate::format::Shortest::new()).to_owned()
 }
 
 fn optional(x: Option<f64>) -> String {

@@ -58,12 +58,20 @@ impl RootRow {
     /// the csv crate writes it through serde ([`crate::rows_block`]): no
     /// field of a root row needs quoting.
     pub fn append_record(&self, out: &mut Vec<u8>) {
-        let mut number = ryu::Buffer::new();
+        let mut speed = crate::format::Shortest::new();
+        self.append_record_after(crate::format::write_shortest(self.speed_hz, &mut speed), out);
+    }
+
+    /// [`Self::append_record`] with the speed already written as `speed`
+    /// (the rows of one speed share it).
+    fn append_record_after(&self, speed: &str, out: &mut Vec<u8>) {
+        let mut number = crate::format::Shortest::new();
         let mut float = |out: &mut Vec<u8>, x: f64| {
             out.extend_from_slice(crate::format::write_shortest(x, &mut number).as_bytes());
             out.push(b',');
         };
-        float(out, self.speed_hz);
+        out.extend_from_slice(speed.as_bytes());
+        out.push(b',');
         out.extend_from_slice(itoa_u32(self.hot_spots, &mut [0; 10]));
         out.push(b',');
         out.extend_from_slice(self.branch.name().as_bytes());
@@ -94,8 +102,16 @@ fn itoa_u32(mut n: u32, buffer: &mut [u8; 10]) -> &[u8] {
 pub fn root_rows_block(rows: &[RootRow]) -> Vec<u8> {
     // A row is 60 to 110 bytes.
     let mut out = Vec::with_capacity(rows.len() * 112);
+    // The speed's text, written once for the rows of each speed.
+    let mut speed = String::new();
+    let mut speed_bits = None;
     for row in rows {
-        row.append_record(&mut out);
+        if speed_bits != Some(row.speed_hz.to_bits()) {
+            speed.clear();
+            speed.push_str(crate::format::write_shortest(row.speed_hz, &mut crate::format::Shortest::new()));
+            speed_bits = Some(row.speed_hz.to_bits());
+        }
+        row.append_record_after(&speed, &mut out);
     }
     out
 }
@@ -786,5 +802,12 @@ mod tests {
             }
         }
         assert_eq!(String::from_utf8(root_rows_block(&rows)), String::from_utf8(crate::rows_block(&rows)));
+        // Runs of rows at one speed, as a sweep writes them (the speed's
+        // text is written once per run), and -0.0 after 0.0.
+        let mut runs: Vec<RootRow> =
+            rows.iter().flat_map(|row| [*row, *row, RootRow { im: 2.0, ..*row }]).collect();
+        runs.push(RootRow { speed_hz: 0.0, ..rows[0] });
+        runs.push(RootRow { speed_hz: -0.0, ..rows[0] });
+        assert_eq!(String::from_utf8(root_rows_block(&runs)), String::from_utf8(crate::rows_block(&runs)));
     }
 }

@@ -360,8 +360,10 @@ fn plainly_continuous(before: Option<Point>, a: Point, b: Point, other: Option<C
         Some(p) => a.s + (a.s - p.s) * ((b.f - a.f) / (a.f - p.f)),
         None => a.s,
     };
-    let separation = other.map_or(f64::INFINITY, |o| (o - b.s).norm());
-    (b.s - predicted).norm() <= 0.25 * separation
+    // Squared distances (roots are O(100), far from overflow): no hypot
+    // for each series at each grid speed.
+    let separation_squared = other.map_or(f64::INFINITY, |o| (o - b.s).norm_sqr());
+    (b.s - predicted).norm_sqr() <= 0.0625 * separation_squared
 }
 
 /// α, β linearly between two grid points.

@@ -42,7 +42,7 @@ pub fn solve_cell(
 ) -> LabelledStrip {
     let matrix = matrix_at(def, speed_hz, rates);
     StripSolver::new(&matrix, def.sigma_range(), &RootOptions::default())
-        .solve_labelled_from(hot_spots, hints, &[])
+        .solve_labelled_from(hot_spots, hints, Vec::new())
         .expect("a SweepDefinition holds hot-spot numbers in range and a valid σ range")
 }
 
@@ -277,10 +277,14 @@ pub fn compute_unit(map: &MapPlan, unit: UnitId) -> Result<UnitResult, SweepErro
         let mut solver = StripSolver::new(&matrix, def.sigma_range(), &options);
         for (strip, &n) in def.hot_spots().iter().enumerate() {
             let [anti, inphase] = &mut history[strip];
-            let hints: Vec<Complex64> =
-                [predict(anti, speed), predict(inphase, speed)].into_iter().flatten().collect();
+            let mut hints = [Complex64::default(); 2];
+            let mut hint_count = 0;
+            for hint in [predict(anti, speed), predict(inphase, speed)].into_iter().flatten() {
+                hints[hint_count] = hint;
+                hint_count += 1;
+            }
             let solution = solver
-                .solve_labelled_from(n, &hints, &layouts[strip])
+                .solve_labelled_from(n, &hints[..hint_count], std::mem::take(&mut layouts[strip]))
                 .expect("a SweepDefinition holds hot-spot numbers in range");
             let get = |b| solution.branch(b).map(|r| r.s);
             let (a, i) = (get(Branch::AntiPhase), get(Branch::InPhase));

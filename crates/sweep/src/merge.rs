@@ -84,13 +84,13 @@ pub fn merge_map_with(
     let header: Vec<String> = std::iter::once("speed_hz".to_owned())
         .chain(def.hot_spots().iter().map(|n| format!("n{n}")))
         .collect();
-    map_file.write(format!("{}\n", header.join(",")).as_bytes())?;
+    map_file.write(format!("{}\n", header.join(",")).as_bytes(), 1)?;
     let mut rates_file = if thermal { Some(HashedFile::create(out, RATES_CSV)?) } else { None };
     if let Some(file) = roots_file.as_mut() {
-        file.write(format!("{}\n", RootRow::header_line()).as_bytes())?;
+        file.write(format!("{}\n", RootRow::header_line()).as_bytes(), 1)?;
     }
     if let Some(file) = rates_file.as_mut() {
-        file.write(format!("{}\n", RateRow::header_line()).as_bytes())?;
+        file.write(format!("{}\n", RateRow::header_line()).as_bytes(), 1)?;
     }
     let mut analysis = BandAnalysis::new(def);
     let mut work = WorkStats::default();
@@ -98,12 +98,12 @@ pub fn merge_map_with(
     let mut consume = |loaded: Vec<LoadedUnit>| -> Result<(), SweepError> {
         for LoadedUnit { unit, checkpoint, rows, root_rows, growth_map } in loaded {
             if let Some(file) = roots_file.as_mut() {
-                file.write(&rows)?;
+                file.write(&rows, checkpoint.rows)?;
             }
             if let Some(file) = parquet_file.as_mut() {
                 file.write_group(&root_rows)?;
             }
-            map_file.write(&growth_map)?;
+            map_file.write(&growth_map, m.unit_speeds(unit.index).len() as u64)?;
             roots += checkpoint.rows;
             let result = &checkpoint.unit;
             work.add(&result.stats);
@@ -123,7 +123,7 @@ pub fn merge_map_with(
                 analysis.push(k, &cells, rates);
             }
             if let Some(file) = rates_file.as_mut() {
-                file.write(&rows_block(&rate_rows))?;
+                file.write(&rows_block(&rate_rows), rate_rows.len() as u64)?;
             }
         }
         Ok(())
@@ -156,9 +156,23 @@ pub fn merge_map_with(
         judder_io::atomic_write(&out.join(name), bytes)?;
         files.push(FileEntry::of_bytes(name, bytes));
     }
-    let bands_started = Instant::now();
-    let crate::bands::BandsOutput { bands, stats: band_stats, sensitivities } = analysis.finish();
-    let bands_s = bands_started.elapsed().as_secs_f64();
+    // The streamed files go to the disk (their fsync, tens of ms for the
+    // paper sweep's 57 MB) on another thread while the bands are refined.
+    let (bands_output, bands_s, synced) = std::thread::scope(|scope| {
+        let syncing = scope.spawn(|| {
+            roots_file
+                .iter_mut()
+                .chain([&mut map_file])
+                .chain(rates_file.iter_mut())
+                .try_for_each(HashedFile::sync)
+        });
+        let bands_started = Instant::now();
+        let bands_output = analysis.finish();
+        let bands_s = bands_started.elapsed().as_secs_f64();
+        (bands_output, bands_s, syncing.join().expect("syncing files does not panic"))
+    });
+    synced?;
+    let crate::bands::BandsOutput { bands, stats: band_stats, sensitivities } = bands_output;
     if let Some(file) = roots_file {
         files.push(file.commit()?);
     }
@@ -259,7 +273,7 @@ fn load_units(
             for (j, k) in m.unit_speeds(unit.index).enumerate() {
                 let at: Vec<&judder_results::Cell> =
                     (0..strips).map(|strip| &cells[strip * per_strip + j]).collect();
-                growth_map.extend_from_slice(growth_map_row(m.def().speeds().at(k), &at).as_bytes());
+                append_growth_map_row(&mut growth_map, m.def().speeds().at(k), &at);
             }
             let root_rows =
                 if parquet { crate::store::unit_root_rows(plan, unit, &checkpoint.unit) } else { Vec::new() };
@@ -291,14 +305,23 @@ impl HashedFile {
         })
     }
 
-    fn write(&mut self, bytes: &[u8]) -> Result<(), SweepError> {
+    /// Appends `bytes`, which hold `lines` lines (the caller knows how many
+    /// rows it formatted; counting the newlines again cost a tenth of a
+    /// paper sweep's merge).
+    fn write(&mut self, bytes: &[u8], lines: u64) -> Result<(), SweepError> {
         use std::io::Write as _;
+        debug_assert_eq!(bytes.iter().filter(|&&b| b == b'\n').count() as u64, lines);
         self.hasher.write_all(bytes).expect("a sink accepts everything");
-        self.lines += bytes.iter().filter(|&&b| b == b'\n').count() as u64;
+        self.lines += lines;
         self.file
             .writer()
             .write_all(bytes)
             .map_err(|source| SweepError::Io(judder_io::IoError::Write { path: self.path.clone(), source }))
+    }
+
+    /// Syncs what was written so far ([`AtomicFile::sync`]).
+    fn sync(&mut self) -> Result<(), SweepError> {
+        Ok(self.file.sync()?)
     }
 
     fn commit(self) -> Result<FileEntry, SweepError> {
@@ -315,22 +338,22 @@ fn write_document<T: serde::Serialize>(dir: &Path, name: &str, value: &T) -> Res
     Ok(FileEntry::of_bytes(name, text.as_bytes()))
 }
 
-/// One row of growth_map.csv: the speed, then the growth rate σω (1/s) of
-/// each strip's rightmost root, empty where the cell is not certified or
-/// holds no root in the σ region.
-fn growth_map_row(speed_hz: f64, cells: &[&judder_results::Cell]) -> String {
-    use std::fmt::Write as _;
-    let mut row = format!("{speed_hz:?}");
+/// Appends one row of growth_map.csv to `out`: the speed, then the growth
+/// rate σω (1/s) of each strip's rightmost root, empty where the cell is not
+/// certified or holds no root in the σ region; numbers in the shortest
+/// round-trip text of every file ([`judder_results::format::write_shortest`]).
+fn append_growth_map_row(out: &mut Vec<u8>, speed_hz: f64, cells: &[&judder_results::Cell]) {
+    use judder_results::format::append_shortest;
+    append_shortest(out, speed_hz);
     for cell in cells {
-        row.push(',');
+        out.push(b',');
         if cell.certified
             && let Some(root) = cell.roots.first()
         {
-            let _ = write!(row, "{:?}", root.sigma * std::f64::consts::TAU * speed_hz);
+            append_shortest(out, root.sigma * std::f64::consts::TAU * speed_hz);
         }
     }
-    row.push('\n');
-    row
+    out.push(b'\n');
 }
 
 /// Writes a CSV table atomically and returns its manifest entry.
