@@ -81,37 +81,42 @@ impl WithDerivative {
     }
 
     /// Value and derivative at the point whose powers 1, s, …, s⁶ are
-    /// `powers`.
+    /// `powers`, each term added by a fused multiply-add.
     #[cfg(test)]
     fn at(&self, powers: &[Complex64; 7]) -> (Complex64, Complex64) {
-        let (mut re, mut im) = (0.0, 0.0);
+        let (mut re, mut im) = (0.0_f64, 0.0_f64);
         for (c, p) in self.value.iter().zip(powers) {
-            re += c * p.re;
-            im += c * p.im;
+            re = c.mul_add(p.re, re);
+            im = c.mul_add(p.im, im);
         }
-        let (mut dre, mut dim) = (0.0, 0.0);
+        let (mut dre, mut dim) = (0.0_f64, 0.0_f64);
         for (c, p) in self.derivative.iter().zip(powers) {
-            dre += c * p.re;
-            dim += c * p.im;
+            dre = c.mul_add(p.re, dre);
+            dim = c.mul_add(p.im, dim);
         }
         (Complex64::new(re, im), Complex64::new(dre, dim))
     }
 }
 
+/// Lanes of [`SideBySide`]: the four polynomials, padded to the widest
+/// vector pulp dispatches to (8 f64 lanes), so that every vector width
+/// divides it.
+const SIDE_BY_SIDE_LANES: usize = 8;
+
 /// The four polynomials Δ, Aᵢ, Aₒ, B of [`DetPolynomials`] side by side:
-/// entry k holds the coefficients of sᵏ, one polynomial per lane, so that
-/// one evaluation sums the four in vectors
+/// entry k holds the coefficients of sᵏ, one polynomial per lane (lanes 4..
+/// zero), so that one evaluation sums the four in vectors
 /// ([`DetPolynomials::at`]), each lane in [`WithDerivative::at`]'s order.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct SideBySide {
-    value: [[f64; 4]; 7],
-    derivative: [[f64; 4]; 6],
+    value: [[f64; SIDE_BY_SIDE_LANES]; 7],
+    derivative: [[f64; SIDE_BY_SIDE_LANES]; 6],
 }
 
 impl SideBySide {
-    fn new(polynomials: [&WithDerivative; 4]) -> Self {
-        let mut value = [[0.0; 4]; 7];
-        let mut derivative = [[0.0; 4]; 6];
+    fn new(polynomials: &[WithDerivative; 4]) -> Self {
+        let mut value = [[0.0; SIDE_BY_SIDE_LANES]; 7];
+        let mut derivative = [[0.0; SIDE_BY_SIDE_LANES]; 6];
         for (lane, polynomial) in polynomials.iter().enumerate() {
             for (k, c) in polynomial.value.iter().enumerate() {
                 value[k][lane] = *c;
@@ -125,20 +130,27 @@ impl SideBySide {
 
     /// Values and derivatives of the four polynomials at the point whose
     /// powers 1, s, …, s⁶ are `powers`: (re, im) of the values, then of
-    /// the derivatives, lane by lane.
+    /// the derivatives, lane by lane (lanes 0..4), summed in `simd`'s
+    /// vectors by fused multiply-adds, lowest power first.
     #[inline(always)]
-    fn at(&self, powers: &[Complex64; 7]) -> [[f64; 4]; 4] {
-        let mut sums = [[0.0; 4]; 4];
-        for (c, p) in self.value.iter().zip(powers) {
-            for lane in 0..4 {
-                sums[0][lane] += c[lane] * p.re;
-                sums[1][lane] += c[lane] * p.im;
+    fn at<S: pulp::Simd>(&self, simd: S, powers: &[Complex64; 7]) -> [[f64; SIDE_BY_SIDE_LANES]; 4] {
+        let mut sums = [[0.0; SIDE_BY_SIDE_LANES]; 4];
+        // Whole vectors covering the four lanes.
+        for v in 0..4_usize.div_ceil(S::F64_LANES) {
+            let zero = simd.splat_f64s(0.0);
+            let (mut re, mut im, mut dre, mut dim) = (zero, zero, zero, zero);
+            for (c, p) in self.value.iter().zip(powers) {
+                let c = S::as_simd_f64s(c).0[v];
+                re = simd.mul_add_f64s(c, simd.splat_f64s(p.re), re);
+                im = simd.mul_add_f64s(c, simd.splat_f64s(p.im), im);
             }
-        }
-        for (c, p) in self.derivative.iter().zip(powers) {
-            for lane in 0..4 {
-                sums[2][lane] += c[lane] * p.re;
-                sums[3][lane] += c[lane] * p.im;
+            for (c, p) in self.derivative.iter().zip(powers) {
+                let c = S::as_simd_f64s(c).0[v];
+                dre = simd.mul_add_f64s(c, simd.splat_f64s(p.re), dre);
+                dim = simd.mul_add_f64s(c, simd.splat_f64s(p.im), dim);
+            }
+            for (row, sum) in sums.iter_mut().zip([re, im, dre, dim]) {
+                S::as_mut_simd_f64s(row).0[v] = sum;
             }
         }
         sums
@@ -150,10 +162,9 @@ impl SideBySide {
 pub(crate) struct DetPolynomials {
     /// Δ, Aᵢ, Aₒ and B side by side, for [`Self::at`].
     side_by_side: SideBySide,
-    delta: WithDerivative,
-    a_inner: WithDerivative,
-    a_outer: WithDerivative,
-    b: WithDerivative,
+    /// Δ, Aᵢ, Aₒ and B one by one, for the nodes of a segment together
+    /// ([`Self::log_derivatives_at`]) and [`Self::face_ratio`].
+    one_by_one: [WithDerivative; 4],
     /// X (values only: the face ratio needs no derivative).
     x_cross: Sextic,
     /// Pᵢ = p_inner[0] + p_inner[1]·s.
@@ -198,56 +209,61 @@ impl DetPolynomials {
         // Q_io = w_iᵀ adj(A₁₁) w_o with w_i = (1, 0, −1), w_o = (0, 1, −1).
         let q_io = combine(&[(1.0, &adj12), (-1.0, &adj13), (-1.0, &adj23), (1.0, &adj33)]);
         let x_cross = combine(&[(av, &product(&product(&k_inner, &k_outer)[..3], &q_io[..5]))]);
-        let delta = WithDerivative::in_s(&delta, omega);
-        let a_inner = WithDerivative::in_s(&a_inner, omega);
-        let a_outer = WithDerivative::in_s(&a_outer, omega);
-        let b = WithDerivative::in_s(&b_poly, omega);
+        let polynomials = [delta, a_inner, a_outer, b_poly].map(|in_p| WithDerivative::in_s(&in_p, omega));
         Self {
-            side_by_side: SideBySide::new([&delta, &a_inner, &a_outer, &b]),
-            delta,
-            a_inner,
-            a_outer,
-            b,
+            side_by_side: SideBySide::new(&polynomials),
+            one_by_one: polynomials,
             x_cross: WithDerivative::in_s(&x_cross, omega).value,
             p_inner: [1.0 + av * m.ki, av * m.ci * omega],
             p_outer: [1.0 + av * m.ko, av * m.co * omega],
         }
     }
 
+    /// The same point with Δ, Aᵢ, Aₒ, B replaced by `polynomials`.
+    #[cfg(test)]
+    fn with_polynomials(self, polynomials: &[WithDerivative; 4]) -> Self {
+        Self { side_by_side: SideBySide::new(polynomials), one_by_one: *polynomials, ..self }
+    }
+
     /// det A/c² and its derivative d/ds (c held constant) at s, given the
     /// scaled delay factor ê = βe^{−2πs}/c and u = 1/c. The four
     /// polynomials are summed side by side in vectors of the CPU's widest
-    /// kind (pulp's dispatch), each in the order of one-by-one sums and
-    /// without fused multiply-adds, so the bits are the same on every
-    /// machine and those of [`Self::log_derivatives_at`].
+    /// kind (pulp's dispatch), each in the order of one-by-one sums, and
+    /// the rest is [`Lanes`]' arithmetic on one lane: the same operations,
+    /// fused multiply-adds included, as [`Self::log_derivatives_at`], so
+    /// the bits are the same on every machine and those of the segment
+    /// kernel.
     pub(crate) fn at(&self, s: Complex64, e: Complex64, u: f64) -> (Complex64, Complex64) {
         pulp::Arch::new().dispatch(PointKernel { polynomials: self, s, e, u })
     }
 
-    /// [`Self::at`] on the instruction set the caller was compiled for.
+    /// [`Self::at`] with the polynomials summed in `simd`'s vectors.
     #[inline(always)]
-    fn at_inlined(&self, s: Complex64, e: Complex64, u: f64) -> (Complex64, Complex64) {
-        let s2 = s * s;
-        let s3 = s2 * s;
-        let s4 = s2 * s2;
-        let powers = [Complex64::new(1.0, 0.0), s, s2, s3, s4, s4 * s, s3 * s3];
-        let [re, im, dre, dim] = self.side_by_side.at(&powers);
-        let lane = |k: usize| (Complex64::new(re[k], im[k]), Complex64::new(dre[k], dim[k]));
-        let ((delta, ddelta), (a_i, da_i), (a_o, da_o), (b, db)) = (lane(0), lane(1), lane(2), lane(3));
-        let p_i = s * self.p_inner[1] + self.p_inner[0];
-        let p_o = s * self.p_outer[1] + self.p_outer[0];
-        // t = u − ê·P and dt/ds = ê·(2πP − P') (dê/ds = −2πê).
-        let t_i = u - e * p_i;
-        let t_o = u - e * p_o;
-        let dt_i = e * (p_i * TAU - self.p_inner[1]);
-        let dt_o = e * (p_o * TAU - self.p_outer[1]);
-        let tt = t_i * t_o;
-        let cross = a_o * t_i + a_i * t_o;
-        let dcross = (da_o - a_o * TAU) * t_i + a_o * dt_i + (da_i - a_i * TAU) * t_o + a_i * dt_o;
-        let e2 = e * e;
-        let f = delta * tt + e * cross + e2 * b;
-        let df = ddelta * tt + delta * (dt_i * t_o + t_i * dt_o) + e * dcross + e2 * (db - b * (2.0 * TAU));
-        (f, df)
+    fn at_inlined<S: pulp::Simd>(
+        &self,
+        simd: S,
+        s: Complex64,
+        e: Complex64,
+        u: f64,
+    ) -> (Complex64, Complex64) {
+        // Plain loops, no closures: everything inlines into the dispatched
+        // function and keeps its instruction set (fused multiply-adds).
+        let lanes = Lanes(pulp::Scalar);
+        let s = Packed { re: s.re, im: s.im };
+        let packed_powers = lanes.powers(s);
+        let mut powers = [Complex64::default(); 7];
+        for (power, p) in powers.iter_mut().zip(&packed_powers) {
+            *power = Complex64::new(p.re, p.im);
+        }
+        let [re, im, dre, dim] = self.side_by_side.at(simd, &powers);
+        let mut values = [Packed { re: 0.0, im: 0.0 }; 4];
+        let mut derivatives = values;
+        for k in 0..4 {
+            values[k] = Packed { re: re[k], im: im[k] };
+            derivatives[k] = Packed { re: dre[k], im: dim[k] };
+        }
+        let (f, df) = lanes.det(self, s, Packed { re: e.re, im: e.im }, u, values, derivatives);
+        (Complex64::new(f.re, f.im), Complex64::new(df.re, df.im))
     }
 
     /// uₒ/uᵢ of the null vector of A at a root s (see the module docs),
@@ -263,12 +279,13 @@ impl DetPolynomials {
         let value = |coefficients: &Sextic| -> Complex64 {
             coefficients.iter().zip(&powers).map(|(c, p)| p * c).sum()
         };
-        let delta = value(&self.delta.value);
+        let [delta, a_inner, a_outer, _] = &self.one_by_one;
+        let delta = value(&delta.value);
         let ex = e * value(&self.x_cross);
         let t_i = u - e * (s * self.p_inner[1] + self.p_inner[0]);
         let t_o = u - e * (s * self.p_outer[1] + self.p_outer[0]);
-        let (inner_left, inner_right) = (delta * t_i, e * value(&self.a_inner.value));
-        let (outer_left, outer_right) = (delta * t_o, e * value(&self.a_outer.value));
+        let (inner_left, inner_right) = (delta * t_i, e * value(&a_inner.value));
+        let (outer_left, outer_right) = (delta * t_o, e * value(&a_outer.value));
         let inner = inner_left + inner_right;
         let outer = outer_left + outer_right;
         // Cancellation: size of the terms over the size of their sum (sizes
@@ -343,9 +360,9 @@ impl DetPolynomials {
     /// (det A)'/det A at the nodes of one quadrature segment, infinite
     /// where det A is exactly zero. The nodes go through packed vectors of
     /// whatever width the CPU offers (pulp's run-time dispatch), but each
-    /// lane does [`Self::at`]'s operations in its order and without fused
-    /// multiply-adds, so the bits are those of the one-by-one evaluation on
-    /// every machine.
+    /// lane does [`Self::at`]'s operations in its order, with the same
+    /// fused multiply-adds (correctly rounded on every instruction set), so
+    /// the bits are those of the one-by-one evaluation on every machine.
     pub(crate) fn log_derivatives_at(
         &self,
         points: &mut SegmentPoints,
@@ -369,8 +386,8 @@ impl pulp::WithSimd for PointKernel<'_> {
     type Output = (Complex64, Complex64);
 
     #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
-        self.polynomials.at_inlined(self.s, self.e, self.u)
+    fn with_simd<S: pulp::Simd>(self, simd: S) -> Self::Output {
+        self.polynomials.at_inlined(simd, self.s, self.e, self.u)
     }
 }
 
@@ -402,7 +419,10 @@ struct Packed<V> {
     im: V,
 }
 
-/// num-complex's arithmetic, operation for operation, on [`Packed`] lanes.
+/// Complex arithmetic on [`Packed`] lanes: num-complex's, operation for
+/// operation, except that products use fused multiply-adds (pulp's
+/// `mul_add_f64s`, one rounding on every instruction set, in software where
+/// the CPU has no FMA).
 #[derive(Clone, Copy)]
 struct Lanes<S: pulp::Simd>(S);
 
@@ -422,12 +442,14 @@ impl<S: pulp::Simd> Lanes<S> {
         Packed { re: self.0.sub_f64s(a.re, b.re), im: self.0.sub_f64s(a.im, b.im) }
     }
 
+    /// a·b, each part one product and one fused multiply-add:
+    /// re = a.re·b.re − a.im·b.im rounded once after the first product.
     #[inline(always)]
     fn mul(self, a: Packed<S::f64s>, b: Packed<S::f64s>) -> Packed<S::f64s> {
         let simd = self.0;
         Packed {
-            re: simd.sub_f64s(simd.mul_f64s(a.re, b.re), simd.mul_f64s(a.im, b.im)),
-            im: simd.add_f64s(simd.mul_f64s(a.re, b.im), simd.mul_f64s(a.im, b.re)),
+            re: simd.negate_mul_add_f64s(a.im, b.im, simd.mul_f64s(a.re, b.re)),
+            im: simd.mul_add_f64s(a.re, b.im, simd.mul_f64s(a.im, b.re)),
         }
     }
 
@@ -466,17 +488,71 @@ impl<S: pulp::Simd> Lanes<S> {
         Packed { re: simd.div_f64s(re, norm_sqr), im: simd.div_f64s(im, norm_sqr) }
     }
 
-    /// Σ cₖ·powersₖ, as [`WithDerivative::at`] sums it.
+    /// Σ cₖ·powersₖ, as [`WithDerivative::at`] sums it (fused
+    /// multiply-adds, lowest power first).
     #[inline(always)]
     fn dot(self, coefficients: &[f64], powers: &[Packed<S::f64s>; 7]) -> Packed<S::f64s> {
         let simd = self.0;
         let (mut re, mut im) = (self.splat(0.0), self.splat(0.0));
         for (c, p) in coefficients.iter().zip(powers) {
             let c = self.splat(*c);
-            re = simd.add_f64s(re, simd.mul_f64s(c, p.re));
-            im = simd.add_f64s(im, simd.mul_f64s(c, p.im));
+            re = simd.mul_add_f64s(c, p.re, re);
+            im = simd.mul_add_f64s(c, p.im, im);
         }
         Packed { re, im }
+    }
+
+    /// 1, s, …, s⁶.
+    #[inline(always)]
+    fn powers(self, s: Packed<S::f64s>) -> [Packed<S::f64s>; 7] {
+        let s2 = self.mul(s, s);
+        let s3 = self.mul(s2, s);
+        let s4 = self.mul(s2, s2);
+        let one = Packed { re: self.splat(1.0), im: self.splat(0.0) };
+        [one, s, s2, s3, s4, self.mul(s4, s), self.mul(s3, s3)]
+    }
+
+    /// det A/c² and its derivative (see the module docs) at s, given ê,
+    /// u = 1/c and the values and derivatives of Δ, Aᵢ, Aₒ, B there.
+    #[inline(always)]
+    fn det(
+        self,
+        poly: &DetPolynomials,
+        s: Packed<S::f64s>,
+        e: Packed<S::f64s>,
+        u: S::f64s,
+        [delta, a_i, a_o, b]: [Packed<S::f64s>; 4],
+        [ddelta, da_i, da_o, db]: [Packed<S::f64s>; 4],
+    ) -> (Packed<S::f64s>, Packed<S::f64s>) {
+        let p_i = self.add_real(self.scale(s, poly.p_inner[1]), poly.p_inner[0]);
+        let p_o = self.add_real(self.scale(s, poly.p_outer[1]), poly.p_outer[0]);
+        // t = u − ê·P and dt/ds = ê·(2πP − P') (dê/ds = −2πê).
+        let t_i = self.real_sub(u, self.mul(e, p_i));
+        let t_o = self.real_sub(u, self.mul(e, p_o));
+        let dt_i = self.mul(e, self.sub_real(self.scale(p_i, TAU), poly.p_inner[1]));
+        let dt_o = self.mul(e, self.sub_real(self.scale(p_o, TAU), poly.p_outer[1]));
+        let tt = self.mul(t_i, t_o);
+        let cross = self.add(self.mul(a_o, t_i), self.mul(a_i, t_o));
+        let dcross = self.add(
+            self.add(
+                self.add(self.mul(self.sub(da_o, self.scale(a_o, TAU)), t_i), self.mul(a_o, dt_i)),
+                self.mul(self.sub(da_i, self.scale(a_i, TAU)), t_o),
+            ),
+            self.mul(a_i, dt_o),
+        );
+        let e2 = self.mul(e, e);
+        let f = self.add(self.add(self.mul(delta, tt), self.mul(e, cross)), self.mul(e2, b));
+        let df = self.add(
+            self.add(
+                self.add(
+                    self.mul(ddelta, tt),
+                    self.mul(delta, self.add(self.mul(dt_i, t_o), self.mul(t_i, dt_o))),
+                ),
+                self.mul(e, dcross),
+            ),
+            self.mul(e2, self.sub(db, self.scale(b, 2.0 * TAU))),
+        );
+        (f, df)
     }
 }
 
@@ -499,45 +575,23 @@ impl pulp::WithSimd for &mut SegmentKernel<'_> {
         for k in 0..SEGMENT_NODES.div_ceil(S::F64_LANES) {
             let s = Packed { re: s_re[k], im: s_im[k] };
             let e = Packed { re: e_re[k], im: e_im[k] };
-            let s2 = lanes.mul(s, s);
-            let s3 = lanes.mul(s2, s);
-            let s4 = lanes.mul(s2, s2);
-            let one = Packed { re: lanes.splat(1.0), im: lanes.splat(0.0) };
-            let powers = [one, s, s2, s3, s4, lanes.mul(s4, s), lanes.mul(s3, s3)];
-            let value_and_derivative = |polynomial: &WithDerivative| {
-                (lanes.dot(&polynomial.value, &powers), lanes.dot(&polynomial.derivative, &powers))
-            };
-            let (delta, ddelta) = value_and_derivative(&poly.delta);
-            let (a_i, da_i) = value_and_derivative(&poly.a_inner);
-            let (a_o, da_o) = value_and_derivative(&poly.a_outer);
-            let (b, db) = value_and_derivative(&poly.b);
-            let p_i = lanes.add_real(lanes.scale(s, poly.p_inner[1]), poly.p_inner[0]);
-            let p_o = lanes.add_real(lanes.scale(s, poly.p_outer[1]), poly.p_outer[0]);
-            let t_i = lanes.real_sub(u[k], lanes.mul(e, p_i));
-            let t_o = lanes.real_sub(u[k], lanes.mul(e, p_o));
-            let dt_i = lanes.mul(e, lanes.sub_real(lanes.scale(p_i, TAU), poly.p_inner[1]));
-            let dt_o = lanes.mul(e, lanes.sub_real(lanes.scale(p_o, TAU), poly.p_outer[1]));
-            let tt = lanes.mul(t_i, t_o);
-            let cross = lanes.add(lanes.mul(a_o, t_i), lanes.mul(a_i, t_o));
-            let dcross = lanes.add(
-                lanes.add(
-                    lanes.add(lanes.mul(lanes.sub(da_o, lanes.scale(a_o, TAU)), t_i), lanes.mul(a_o, dt_i)),
-                    lanes.mul(lanes.sub(da_i, lanes.scale(a_i, TAU)), t_o),
-                ),
-                lanes.mul(a_i, dt_o),
-            );
-            let e2 = lanes.mul(e, e);
-            let f = lanes.add(lanes.add(lanes.mul(delta, tt), lanes.mul(e, cross)), lanes.mul(e2, b));
-            let df = lanes.add(
-                lanes.add(
-                    lanes.add(
-                        lanes.mul(ddelta, tt),
-                        lanes.mul(delta, lanes.add(lanes.mul(dt_i, t_o), lanes.mul(t_i, dt_o))),
-                    ),
-                    lanes.mul(e, dcross),
-                ),
-                lanes.mul(e2, lanes.sub(db, lanes.scale(b, 2.0 * TAU))),
-            );
+            let powers = lanes.powers(s);
+            // Plain calls, no closures: everything inlines into the
+            // dispatched function and keeps its instruction set.
+            let [delta, a_i, a_o, b] = &poly.one_by_one;
+            let values = [
+                lanes.dot(&delta.value, &powers),
+                lanes.dot(&a_i.value, &powers),
+                lanes.dot(&a_o.value, &powers),
+                lanes.dot(&b.value, &powers),
+            ];
+            let derivatives = [
+                lanes.dot(&delta.derivative, &powers),
+                lanes.dot(&a_i.derivative, &powers),
+                lanes.dot(&a_o.derivative, &powers),
+                lanes.dot(&b.derivative, &powers),
+            ];
+            let (f, df) = lanes.det(poly, s, e, u[k], values, derivatives);
             let ratio = lanes.div(df, f);
             // f'/f is ∞ + 0i at an exact zero (as `log_ratio`), not NaN.
             let zero = simd
@@ -595,9 +649,8 @@ mod tests {
         let bits = |z: Complex64| [z.re.to_bits(), z.im.to_bits()];
         for (j, &s) in nodes.iter().enumerate() {
             let powers = [Complex64::new(1.0, 0.0), s, s * s, s * s * s, s * s * s * s, s.powu(5), s.powu(6)];
-            let [re, im, dre, dim] = polynomials.side_by_side.at(&powers);
-            let one_by_one = [&polynomials.delta, &polynomials.a_inner, &polynomials.a_outer, &polynomials.b];
-            for (lane, polynomial) in one_by_one.into_iter().enumerate() {
+            let [re, im, dre, dim] = polynomials.side_by_side.at(pulp::Scalar, &powers);
+            for (lane, polynomial) in polynomials.one_by_one.iter().enumerate() {
                 let (value, derivative) = polynomial.at(&powers);
                 assert_eq!(bits(value), bits(Complex64::new(re[lane], im[lane])), "node {j}, lane {lane}");
                 assert_eq!(
@@ -642,7 +695,7 @@ mod tests {
     fn an_exact_zero_gives_an_infinite_log_derivative() {
         let (polynomials, _, mut points) = segment();
         let zero = WithDerivative { value: [0.0; 7], derivative: [0.0; 6] };
-        let vanishing = DetPolynomials { delta: zero, a_inner: zero, a_outer: zero, b: zero, ..polynomials };
+        let vanishing = polynomials.with_polynomials(&[zero; 4]);
         let infinite = Complex64::new(f64::INFINITY, 0.0);
         let mut out = [Complex64::default(); SEGMENT_NODES];
         vanishing.log_derivatives_at(&mut points, &mut out);

@@ -44,6 +44,29 @@ fn rotations(half: f64) -> [Complex64; SEGMENT_ABSCISSAE.len()] {
     }
 }
 
+/// Growth factors (e^{2π·h·x_j}, e^{−2π·h·x_j}) for the abscissae x_j of
+/// the quadrature rule and the dyadic half-lengths h = 0.5·2^−d, computed
+/// once: the delay factor's magnitude e^{−2πσ} along a horizontal segment
+/// of a strip of width 1 bisected up to the default maximum depth.
+static DYADIC_GROWTHS: LazyLock<[[(f64, f64); SEGMENT_ABSCISSAE.len()]; DYADIC_HALVES]> =
+    LazyLock::new(|| {
+        std::array::from_fn(|d| {
+            SEGMENT_ABSCISSAE.map(|x| ((TAU * dyadic_half(d) * x).exp(), (-TAU * dyadic_half(d) * x).exp()))
+        })
+    });
+
+/// [`DYADIC_GROWTHS`] for half-length `half` ≥ 0 (dimensionless, in Re s),
+/// None when it is not dyadic.
+fn growths(half: f64) -> Option<&'static [(f64, f64); SEGMENT_ABSCISSAE.len()]> {
+    (0..DYADIC_HALVES).find(|&d| half == dyadic_half(d)).map(|d| &DYADIC_GROWTHS[d])
+}
+
+/// |ln| of the delay factor's magnitude at a horizontal segment's midpoint
+/// below which [`CharacteristicMatrix::segment_log_derivatives`] forms the
+/// nodes' magnitudes as products of two exponentials: far from overflow and
+/// subnormals, whatever the growth factor (at most e^π).
+const FACTORED_LN_LIMIT: f64 = 600.0;
+
 /// 0.5·2^−d, exactly.
 fn dyadic_half(d: usize) -> f64 {
     0.5 / f64::from(1u32 << d)
@@ -302,9 +325,11 @@ impl CharacteristicMatrix {
     /// of the delay factor, and its phase at mid ± half·x_j is the phase at
     /// the midpoint turned by a rotation e^{±2πi·|half|·x_j} that depends on
     /// the segment's length only ([`rotations`]); the nodes of a segment of
-    /// constant Im s share the phase. So a segment costs one transcendental
-    /// instead of three per node. Equal to the one-by-one values to
-    /// round-off.
+    /// constant Im s share the phase, and their magnitudes are the
+    /// midpoint's times a growth factor e^{±2π·|half|·x_j} ([`growths`],
+    /// for the dyadic lengths of a strip's bisected edges). So a segment
+    /// costs one to three transcendentals instead of three per node. Equal
+    /// to the one-by-one values to round-off.
     pub fn segment_log_derivatives(
         &self,
         mid: Complex64,
@@ -325,13 +350,40 @@ impl CharacteristicMatrix {
             }
         } else if half.im == 0.0 {
             let (sin, cos) = (-TAU * mid.im).sin_cos();
-            for (j, z) in nodes.iter().enumerate() {
-                let scale = self.delay_scale(z.re);
-                points.set_delay(
-                    j,
-                    Complex64::new(scale.magnitude * cos, scale.magnitude * sin),
-                    scale.inv_scale,
-                );
+            let ln_mid = self.ln_beta - TAU * mid.re;
+            if let Some(growths) = growths(half.re.abs()).filter(|_| ln_mid.abs() < FACTORED_LN_LIMIT) {
+                // ln of the magnitude at node z is ln_mid − 2π(z − mid): the
+                // node's c = max(1, ·) and its magnitude or 1/c are
+                // e^{±ln_mid} times a tabled growth factor, not an
+                // exponential per node. Equal to delay_scale to round-off.
+                let (up, down) = (ln_mid.exp(), (-ln_mid).exp());
+                let mut set = |j: usize, (growth, decay): (f64, f64)| {
+                    if self.ln_beta - TAU * nodes[j].re > 0.0 {
+                        points.set_delay(j, Complex64::new(cos, sin), down * decay);
+                    } else {
+                        points.set_delay(j, Complex64::new(up * growth * cos, up * growth * sin), 1.0);
+                    }
+                };
+                set(0, (1.0, 1.0));
+                for (j, &(growth, decay)) in growths.iter().enumerate() {
+                    // Node 1 + 2j lies at mid − half·x_j, node 2 + 2j at mid + half·x_j.
+                    let (left, right) = if half.re > 0.0 {
+                        ((growth, decay), (decay, growth))
+                    } else {
+                        ((decay, growth), (growth, decay))
+                    };
+                    set(1 + 2 * j, left);
+                    set(2 + 2 * j, right);
+                }
+            } else {
+                for (j, z) in nodes.iter().enumerate() {
+                    let scale = self.delay_scale(z.re);
+                    points.set_delay(
+                        j,
+                        Complex64::new(scale.magnitude * cos, scale.magnitude * sin),
+                        scale.inv_scale,
+                    );
+                }
             }
         } else {
             for (j, z) in nodes.iter().enumerate() {
@@ -657,8 +709,10 @@ mod tests {
 
     /// The nodes of a segment evaluated together give the values one by
     /// one: on segments of constant σ (up and down, of table and of other
-    /// lengths, on both sides of |βe^{−2πs}| = 1) to round-off, on segments
-    /// of constant Im s and slanted ones to the bit.
+    /// lengths, on both sides of |βe^{−2πs}| = 1) and on segments of
+    /// constant Im s of table lengths (both directions, across
+    /// |βe^{−2πs}| = 1) to round-off; on other segments of constant Im s,
+    /// those far out in σ and slanted ones to the bit.
     #[test]
     fn segment_values_equal_single_values() {
         let m = CharacteristicMatrix::new(
@@ -667,26 +721,31 @@ mod tests {
             ThermalRates { alpha: 1.0, beta: 0.97 },
         )
         .unwrap();
-        let vertical = [
+        let to_round_off = [
             (Complex64::new(-0.5, 10.0), Complex64::new(0.0, 0.5)),
             (Complex64::new(0.5, 3.25), Complex64::new(0.0, -0.25)),
             (Complex64::new(0.5, 29.0), Complex64::new(0.0, 0.5 / 128.0)),
             (Complex64::new(0.013, 7.1), Complex64::new(0.0, -0.37)),
-        ];
-        let other = [
             (Complex64::new(0.0, 9.5), Complex64::new(0.5, 0.0)),
+            (Complex64::new(0.25, 4.5), Complex64::new(-0.25, 0.0)),
+            (Complex64::new(-0.3, 4.5), Complex64::new(0.5 / 64.0, 0.0)),
+        ];
+        let to_the_bit = [
             (Complex64::new(0.05, 9.5), Complex64::new(-0.1, 0.0)),
+            (Complex64::new(-100.0, 9.5), Complex64::new(0.5, 0.0)),
             (Complex64::new(0.0, 9.5), Complex64::new(0.3, 0.5)),
         ];
-        for (mid, half) in vertical.into_iter().chain(other) {
+        let cases =
+            to_round_off.iter().map(|&case| (case, false)).chain(to_the_bit.iter().map(|&case| (case, true)));
+        for ((mid, half), exact) in cases {
             let mut values = [Complex64::default(); SEGMENT_NODES];
             m.segment_log_derivatives(mid, half, &mut values);
             for (s, value) in segment_nodes(mid, half).iter().zip(&values) {
                 let single = m.log_derivative(*s);
-                if half.re == 0.0 {
-                    assert!((value - single).norm() <= 1e-13 * single.norm(), "{s}: {value} vs {single}");
-                } else {
+                if exact {
                     assert_eq!(*value, single, "{s}");
+                } else {
+                    assert!((value - single).norm() <= 1e-13 * single.norm(), "{s}: {value} vs {single}");
                 }
             }
         }

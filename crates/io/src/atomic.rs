@@ -76,6 +76,19 @@ impl AtomicFile {
         writer.get_ref().sync_all().map_err(error)
     }
 
+    /// A handle that syncs, from another thread, what this file's writer
+    /// has handed to the operating system so far, while this thread writes
+    /// on: the data goes to the disk during the writing, and [`Self::sync`]
+    /// or [`Self::commit`] has only the rest to wait for.
+    pub fn sync_handle(&self) -> Result<SyncHandle, IoError> {
+        let writer = self.writer.as_ref().expect("an uncommitted AtomicFile has its writer");
+        let file = writer
+            .get_ref()
+            .try_clone()
+            .map_err(|source| IoError::Write { path: self.path.clone(), source })?;
+        Ok(SyncHandle { path: self.path.clone(), file })
+    }
+
     /// Flushes, syncs and renames the file into place.
     pub fn commit(mut self) -> Result<(), IoError> {
         let error = |source| IoError::Write { path: self.path.clone(), source };
@@ -83,6 +96,20 @@ impl AtomicFile {
         let file = writer.into_inner().map_err(|e| error(e.into_error()))?;
         file.sync_all().map_err(error)?;
         fs::rename(&self.tmp, &self.path).map_err(error)
+    }
+}
+
+/// Syncs an [`AtomicFile`]'s data from another thread
+/// ([`AtomicFile::sync_handle`]).
+pub struct SyncHandle {
+    path: PathBuf,
+    file: fs::File,
+}
+
+impl SyncHandle {
+    /// Syncs the data written so far (not what the writer still buffers).
+    pub fn sync_data(&self) -> Result<(), IoError> {
+        self.file.sync_data().map_err(|source| IoError::Write { path: self.path.clone(), source })
     }
 }
 
@@ -156,6 +183,27 @@ mod tests {
         assert!(!path.exists());
         file.commit().unwrap();
         assert_eq!(fs::read(&path).unwrap(), b"head,tail");
+    }
+
+    /// Syncs from another thread while the file is written change nothing
+    /// of what it holds.
+    #[test]
+    fn syncs_from_another_thread_while_written() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("out.csv");
+        let mut file = AtomicFile::create(&path).unwrap();
+        let handle = file.sync_handle().unwrap();
+        std::thread::scope(|scope| {
+            let syncing = scope.spawn(|| (0..20).try_for_each(|_| handle.sync_data()));
+            for k in 0..2000 {
+                writeln!(file.writer(), "{k}").unwrap();
+            }
+            syncing.join().unwrap().unwrap();
+        });
+        assert!(!path.exists());
+        file.commit().unwrap();
+        let expected: String = (0..2000).map(|k| format!("{k}\n")).collect();
+        assert_eq!(fs::read_to_string(&path).unwrap(), expected);
     }
 
     #[test]

@@ -11,7 +11,7 @@ mod setting;
 pub mod strict;
 
 pub use atomic::{
-    AtomicFile, TEMPORARY_MARK, atomic_write, atomic_write_unsynced, atomic_write_with,
+    AtomicFile, SyncHandle, TEMPORARY_MARK, atomic_write, atomic_write_unsynced, atomic_write_with,
     remove_temporary_files,
 };
 pub use error::IoError;

@@ -92,6 +92,13 @@ pub fn merge_map_with(
     if let Some(file) = rates_file.as_mut() {
         file.write(format!("{}\n", RateRow::header_line()).as_bytes(), 1)?;
     }
+    // Handles that sync the streamed files while the merge writes them.
+    let handles = roots_file
+        .iter()
+        .chain([&map_file])
+        .chain(rates_file.iter())
+        .map(HashedFile::sync_handle)
+        .collect::<Result<Vec<_>, _>>()?;
     let mut analysis = BandAnalysis::new(def);
     let mut work = WorkStats::default();
     let mut roots = 0;
@@ -130,26 +137,37 @@ pub fn merge_map_with(
     };
     // Units are loaded (read, checked, growth-map rows formatted) a batch
     // at a time on the pool while the previous batch is written, so memory
-    // holds two batches whatever the grid.
+    // holds two batches whatever the grid. What each batch wrote goes to the
+    // disk on a thread of its own meanwhile (tens of ms for the paper
+    // sweep's 57 MB), so that the syncs before the commit have only the
+    // last batch to wait for.
     let batches: Vec<&[UnitId]> =
         units.chunks(LOAD_BATCH_PER_THREAD * rayon::current_num_threads()).collect();
-    let mut next = match batches.first() {
-        Some(batch) => load_units(plan, store, batch, run.roots.parquet())?,
-        None => Vec::new(),
-    };
-    for k in 0..batches.len() {
-        let current = std::mem::take(&mut next);
-        let (written, loaded) = rayon::join(
-            || consume(current),
-            || {
-                batches
-                    .get(k + 1)
-                    .map_or(Ok(Vec::new()), |batch| load_units(plan, store, batch, run.roots.parquet()))
-            },
-        );
-        written?;
-        next = loaded?;
-    }
+    let (batch_written, batches_written) = std::sync::mpsc::channel::<()>();
+    std::thread::scope(|scope| {
+        let syncing = scope.spawn(move || sync_while_written(&handles, &batches_written));
+        let mut next = match batches.first() {
+            Some(batch) => load_units(plan, store, batch, run.roots.parquet())?,
+            None => Vec::new(),
+        };
+        for k in 0..batches.len() {
+            let current = std::mem::take(&mut next);
+            let (written, loaded) = rayon::join(
+                || consume(current),
+                || {
+                    batches
+                        .get(k + 1)
+                        .map_or(Ok(Vec::new()), |batch| load_units(plan, store, batch, run.roots.parquet()))
+                },
+            );
+            written?;
+            next = loaded?;
+            // The syncing thread only ends with an error, returned below.
+            let _ = batch_written.send(());
+        }
+        drop(batch_written);
+        syncing.join().expect("syncing files does not panic")
+    })?;
     begin_run(out, SWEEP_RUN)?;
     let mut files = Vec::with_capacity(extra.len() + 8);
     for (name, bytes) in extra {
@@ -319,6 +337,11 @@ impl HashedFile {
             .map_err(|source| SweepError::Io(judder_io::IoError::Write { path: self.path.clone(), source }))
     }
 
+    /// [`AtomicFile::sync_handle`].
+    fn sync_handle(&self) -> Result<judder_io::SyncHandle, SweepError> {
+        Ok(self.file.sync_handle()?)
+    }
+
     /// Syncs what was written so far ([`AtomicFile::sync`]).
     fn sync(&mut self) -> Result<(), SweepError> {
         Ok(self.file.sync()?)
@@ -329,6 +352,21 @@ impl HashedFile {
         self.file.commit()?;
         Ok(FileEntry { name: self.name.to_owned(), bytes, sha256, rows: Some(self.lines.saturating_sub(1)) })
     }
+}
+
+/// Syncs the files of `handles` each time a batch was written (once for
+/// batches that came in while it synced), until the merge drops the sender.
+fn sync_while_written(
+    handles: &[judder_io::SyncHandle],
+    batches_written: &std::sync::mpsc::Receiver<()>,
+) -> Result<(), SweepError> {
+    while batches_written.recv().is_ok() {
+        while batches_written.try_recv().is_ok() {}
+        for handle in handles {
+            handle.sync_data()?;
+        }
+    }
+    Ok(())
 }
 
 /// Writes a JSON document atomically and returns its manifest entry.
