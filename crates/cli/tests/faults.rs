@@ -362,8 +362,13 @@ enum Target {
         /// The run discards the old checkpoints first (`--restart`).
         restart: bool,
     },
-    /// This long after roots.csv's temporary file appeared.
+    /// This long after roots.csv's temporary file appeared (the merge
+    /// starts with the grid: the units are merged as they come in order).
     WritingRoots(Duration),
+    /// This long after the grid was done: `units` checkpoints and
+    /// roots.csv's temporary file there (the merge of the units not merged
+    /// during the grid, then the band analysis).
+    Merging { units: usize, after: Duration },
     /// This long after roots.csv was renamed into place (the other
     /// renames, the manifest, removing the checkpoints; the band analysis
     /// comes before).
@@ -388,6 +393,7 @@ fn watch(child: &mut Child, dir: &Path, before: usize, target: Target) -> Watch 
     let roots_inode = inode(dir, "roots.csv");
     let mut merge_at: Option<Instant> = None;
     let mut renamed_at: Option<Instant> = None;
+    let mut merging_at: Option<Instant> = None;
     let mut cleared = false;
     loop {
         if let Some(status) = child.try_wait().unwrap() {
@@ -401,12 +407,22 @@ fn watch(child: &mut Child, dir: &Path, before: usize, target: Target) -> Watch 
         if merge_at.is_some() && renamed_at.is_none() && inode(dir, "roots.csv") != roots_inode {
             renamed_at = Some(Instant::now());
         }
+        if let Target::Merging { units, .. } = target
+            && merging_at.is_none()
+            && merge_at.is_some()
+            && count >= units
+        {
+            merging_at = Some(Instant::now());
+        }
         let due = match target {
             Target::After(d) => started.elapsed() >= d,
-            Target::Units { more, restart: false } => merge_at.is_some() || count >= before + more,
-            Target::Units { more, restart: true } => merge_at.is_some() || (cleared && count >= more),
+            Target::Units { more, restart: false } => renamed_at.is_some() || count >= before + more,
+            Target::Units { more, restart: true } => renamed_at.is_some() || (cleared && count >= more),
             Target::WritingRoots(d) => merge_at.is_some_and(|t| t.elapsed() >= d),
             Target::AfterRoots(d) => renamed_at.is_some_and(|t| t.elapsed() >= d),
+            Target::Merging { after, .. } => {
+                renamed_at.is_some() || merging_at.is_some_and(|t| t.elapsed() >= after)
+            }
         };
         if due {
             return Watch { exited: None, merge_seen: merge_at.is_some(), cleared };
@@ -423,7 +439,8 @@ enum Landed {
     Early,
     /// Computing units.
     Computing,
-    /// Writing roots.csv (its temporary file left behind).
+    /// Merging after the grid: every checkpoint there, roots.csv's
+    /// temporary file left behind.
     WritingRoots,
     /// After roots.csv's rename, before the run finished.
     AfterRoots,
@@ -434,7 +451,7 @@ enum Landed {
 /// The kill-and-resume loop: 24 runs, each fresh, resumed or restarted,
 /// stopped by SIGKILL or SIGINT (alternating) at a point drawn from a
 /// fixed-seed generator, in turn: early (0–40 ms), after a random number of
-/// new checkpoints, while roots.csv is written, after roots.csv's rename
+/// new checkpoints, in the merge after the grid, after roots.csv's rename
 /// (band analysis, the other files, the manifest). Half-way the run is
 /// finished, so that the second half stops fresh runs over a finished
 /// directory. After every stop: `bands` exits 0 exactly when the manifest
@@ -491,7 +508,10 @@ fn kill_and_resume_loop_ends_with_the_reference_bytes() {
             0 => Target::After(Duration::from_millis(rng.below(40) as u64)),
             1 if restart => Target::Units { more: 1 + rng.below(LOOP_UNITS - 1), restart },
             1 => Target::Units { more: 1 + rng.below(remaining - 1), restart },
-            2 => Target::WritingRoots(Duration::from_secs_f64(rng.unit() * 0.5 * (write_s - bands_s))),
+            2 => Target::Merging {
+                units: LOOP_UNITS,
+                after: Duration::from_secs_f64(rng.unit() * 0.5 * (write_s - bands_s)),
+            },
             _ => Target::AfterRoots(after_roots.mul_f64(0.5 * rng.unit())),
         };
         let mode = match (restart, resume) {
@@ -519,7 +539,7 @@ fn kill_and_resume_loop_ends_with_the_reference_bytes() {
         let roots_orphan = left.contains(&format!(".roots.csv.tmp-{pid}"));
         let place = if done {
             Landed::Finished
-        } else if roots_orphan {
+        } else if roots_orphan && checkpoints(&out) >= LOOP_UNITS {
             Landed::WritingRoots
         } else if seen.merge_seen && inode(&out, "roots.csv") != roots_inode {
             Landed::AfterRoots

@@ -5,6 +5,9 @@
 //! speed from there. Units can therefore run in any order, on any thread or
 //! machine, and their results are assembled by index.
 
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex, OnceLock, PoisonError};
+
 use judder_det::contour::EdgeLayout;
 use judder_det::{
     Branch, Certificate, CharacteristicMatrix, LabelledStrip, RootOptions, SolveStats, StripSolver,
@@ -48,36 +51,134 @@ pub fn solve_cell(
 
 /// α, β at the speeds `speeds` of a map: the fixed pair, or those of the
 /// Section 2 thermal model (the last complete revolution before the braking
-/// time). In the thermal-rates mode the model runs exactly at a few speeds
-/// of a unit and the others are interpolated with checks
+/// time). In the thermal-rates mode the model runs exactly at a few of the
+/// speeds and the others are interpolated with checks
 /// ([`interpolate_rates`]); every speed is within about
-/// [`RATE_CHECK_TOLERANCE`] of the model (2.0e-4 at worst on the paper
-/// grid, inside the 0.1 % asked of it).
+/// [`RATE_CHECK_TOLERANCE`] of the model. For the speeds of a unit,
+/// [`unit_rates`] gives the rates a sweep uses.
 pub fn rates_at_speeds(def: &SweepDefinition, speeds: &[f64]) -> Result<Vec<ThermalRates>, SweepError> {
     match def.rates() {
         RatesSpec::Fixed { alpha, beta } => Ok(vec![ThermalRates { alpha, beta }; speeds.len()]),
         RatesSpec::Thermal { braking_time_s, refine } => {
-            let thermal = &def.params().thermal;
-            let run = |f: f64| {
-                judder_thermal::ThermalRun::new(std::f64::consts::TAU * f, braking_time_s).with_refine(refine)
-            };
-            let failed =
-                |f: f64, e: judder_thermal::ThermalError| SweepError::Thermal(format!("at {f} Hz: {e}"));
-            interpolate_rates(
-                speeds,
-                |f| {
-                    judder_thermal::rates_at(thermal, std::f64::consts::TAU * f, braking_time_s, refine)
-                        .map_err(|e| failed(f, e))
-                },
-                |f| {
-                    let plan = run(f).plan(thermal).map_err(|e| failed(f, e))?;
-                    Ok(RateRegime {
-                        complete_revolutions: plan.complete_revolutions(),
-                        steps_per_rev: plan.steps_per_rev,
-                    })
-                },
-            )
+            let model = ThermalModel { params: &def.params().thermal, braking_time_s, refine };
+            interpolate_rates(speeds, |f| model.rates(f).map_err(SweepError::Thermal), |f| model.regime(f))
         }
+    }
+}
+
+/// α, β at the speeds of unit `unit` (local index) of `map`, as the sweep
+/// uses them.
+///
+/// In the thermal-rates mode the rates come from intervals of the map's
+/// whole speed grid, not of the unit: interval j holds the speeds
+/// j·[`RATE_NODE_SPACING`] ..= (j+1)·[`RATE_NODE_SPACING`] (the last one
+/// ends at the last speed), and each is interpolated on its own by
+/// [`interpolate_rates`]. Neighbouring intervals share their end node, and
+/// the units of a map share the model's runs through
+/// [`MapPlan::thermal_runs`], so the paper grid runs the model about twice
+/// per interval instead of three times per unit. A speed's rates depend
+/// only on its interval, never on which unit, thread or shard asks.
+pub fn unit_rates(map: &MapPlan, unit: usize) -> Result<Vec<ThermalRates>, SweepError> {
+    let def = map.def();
+    let indices = map.unit_speeds(unit);
+    let model = match def.rates() {
+        RatesSpec::Fixed { alpha, beta } => return Ok(vec![ThermalRates { alpha, beta }; indices.len()]),
+        RatesSpec::Thermal { braking_time_s, refine } => {
+            ThermalModel { params: &def.params().thermal, braking_time_s, refine }
+        }
+    };
+    let exact = |f: f64| map.thermal_runs().rates(f, |f| model.rates(f)).map_err(SweepError::Thermal);
+    let last = def.speeds().len() - 1;
+    let mut rates = Vec::with_capacity(indices.len());
+    let mut k = indices.start;
+    while k < indices.end {
+        let start = k / RATE_NODE_SPACING * RATE_NODE_SPACING;
+        let end = (start + RATE_NODE_SPACING).min(last);
+        let speeds: Vec<f64> = (start..=end).map(|i| def.speeds().at(i)).collect();
+        let interval = interpolate_rates(&speeds, exact, |f| model.regime(f))?;
+        let taken = (end + 1).min(indices.end);
+        rates.extend_from_slice(&interval[k - start..taken - start]);
+        k = taken;
+    }
+    Ok(rates)
+}
+
+/// The Section 2 thermal model as a thermal-rates sweep runs it.
+struct ThermalModel<'a> {
+    params: &'a judder_model::ThermalParams,
+    braking_time_s: f64,
+    refine: u32,
+}
+
+impl ThermalModel<'_> {
+    /// α, β at `speed_hz`, or the message of the model's failure.
+    fn rates(&self, speed_hz: f64) -> Result<ThermalRates, String> {
+        judder_thermal::rates_at(
+            self.params,
+            std::f64::consts::TAU * speed_hz,
+            self.braking_time_s,
+            self.refine,
+        )
+        .map_err(|e| format!("at {speed_hz} Hz: {e}"))
+    }
+
+    /// The [`RateRegime`] at `speed_hz`.
+    fn regime(&self, speed_hz: f64) -> Result<RateRegime, SweepError> {
+        let plan = judder_thermal::ThermalRun::new(std::f64::consts::TAU * speed_hz, self.braking_time_s)
+            .with_refine(self.refine)
+            .plan(self.params)
+            .map_err(|e| SweepError::Thermal(format!("at {speed_hz} Hz: {e}")))?;
+        Ok(RateRegime {
+            complete_revolutions: plan.complete_revolutions(),
+            steps_per_rev: plan.steps_per_rev,
+        })
+    }
+}
+
+/// The thermal model's runs of one map, by speed: a cache its units share
+/// within a process, so that an interval's end node, which two intervals
+/// (and often two units) need, runs once. Each entry depends only on the
+/// map and the speed, so a unit computed without it (in another shard)
+/// gets the same bits. Two units asking for the same speed at once wait
+/// for one run.
+#[derive(Default)]
+pub struct ThermalRuns(Mutex<HashMap<u64, Arc<ModelRun>>>);
+
+/// One speed's run of the thermal model: its rates or its failure's
+/// message, once.
+type ModelRun = OnceLock<Result<ThermalRates, String>>;
+
+impl ThermalRuns {
+    /// The rates at `speed_hz`: the stored run, or `run(speed_hz)` stored.
+    pub fn rates(
+        &self,
+        speed_hz: f64,
+        run: impl FnOnce(f64) -> Result<ThermalRates, String>,
+    ) -> Result<ThermalRates, String> {
+        let slot = self
+            .0
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .entry(speed_hz.to_bits())
+            .or_default()
+            .clone();
+        slot.get_or_init(|| run(speed_hz)).clone()
+    }
+
+    /// Number of speeds run (or running).
+    pub fn len(&self) -> usize {
+        self.0.lock().unwrap_or_else(PoisonError::into_inner).len()
+    }
+
+    /// Whether no speed was run yet.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+impl std::fmt::Debug for ThermalRuns {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ThermalRuns").field("speeds", &self.len()).finish()
     }
 }
 
@@ -95,141 +196,149 @@ pub struct RateRegime {
 }
 
 /// Speeds between two exact nodes of the interpolated thermal rates: 63,
-/// so that a unit of 64 speeds has its two ends as nodes and its middle as
-/// the check point (the paper grid: 660 model runs for 9001 speeds, the
-/// rates within 0.022 % of the model; 32 took 895 runs, within 0.02 %).
+/// so that an interval of the speed grid holds 64 speeds, its two ends
+/// nodes and its middle the first check point (the paper grid: about 2
+/// model runs per interval where the line through its ends holds).
 pub const RATE_NODE_SPACING: usize = 63;
 
-/// Fewest consecutive speeds whose thermal rates are interpolated as one
-/// run; fewer are split by regime straight away.
-pub const MIN_INTERPOLATED_SPEEDS: usize = RATE_NODE_SPACING + 1;
-
-/// Fewest consecutive speeds of one [`RateRegime`] that are interpolated
-/// (the two ends exact, checked at the middle); fewer are all exact.
+/// Fewest consecutive speeds whose thermal rates are interpolated (the two
+/// ends exact, checked at the middle); fewer are all exact.
 pub const MIN_INTERPOLATED_REGIME: usize = 5;
 
 /// Largest relative error of α − 1 and of 1 − β accepted at a check point
 /// (the midpoints between nodes), 0.01 %.
 pub const RATE_CHECK_TOLERANCE: f64 = 1e-4;
 
+/// Halvings of a stretch of speeds whose check failed before it is split by
+/// [`RateRegime`] instead: two, which saves the split where the line missed
+/// only because the stretch was long (the paper grid: 383 model runs for
+/// 9001 speeds; 519 without halving, 414 with one, 381 with three).
+pub const RATE_BISECTIONS: u32 = 2;
+
 /// The rates at `speeds` (ascending) from `exact`, the thermal model at one
 /// speed, with `regime` telling where it kinks ([`RateRegime`]).
 ///
-/// First the whole run: the model at every [`RATE_NODE_SPACING`]-th speed
-/// and the last (the nodes), the polynomial through the nodes elsewhere,
-/// checked against the model at the midpoint of every interval between
-/// nodes. Over a few hundred revolutions the kinks are small and this
-/// passes. Where a check point is off by more than [`RATE_CHECK_TOLERANCE`]
-/// (at low speed, where a revolution more is relatively a bigger change),
-/// the speeds are split into runs of one regime and each is interpolated
-/// the same way on its own (nodes at most [`RATE_NODE_SPACING`] apart and
-/// at both ends), or computed exactly when it is shorter than
-/// [`MIN_INTERPOLATED_REGIME`] or fails its checks. Runs shorter than
-/// [`MIN_INTERPOLATED_SPEEDS`] go to the split at once. Every speed the
-/// model ran at keeps its exact rates.
+/// The model runs at both ends; between two speeds it ran at, the rates
+/// are the straight line through them (in α − 1 and 1 − β) where the model
+/// at the middle speed agrees with that line within
+/// [`RATE_CHECK_TOLERANCE`], and then the lines through the middle on
+/// either side. Where the check fails, each half is taken the same way
+/// ([`RATE_BISECTIONS`] times), and after that the stretch is split into
+/// runs of one regime, each checked at its own middle, exact when the
+/// check fails or when it is shorter than [`MIN_INTERPOLATED_REGIME`].
+/// Every speed the model ran at keeps its exact rates.
 pub fn interpolate_rates(
     speeds: &[f64],
     exact: impl Fn(f64) -> Result<ThermalRates, SweepError>,
     regime: impl Fn(f64) -> Result<RateRegime, SweepError>,
 ) -> Result<Vec<ThermalRates>, SweepError> {
-    // The split reuses what the whole run computed before it failed.
-    let computed: std::cell::RefCell<Vec<(f64, ThermalRates)>> = std::cell::RefCell::default();
-    let exact = |f: f64| {
-        let known = computed.borrow().iter().find(|(g, _)| g.to_bits() == f.to_bits()).map(|&(_, r)| r);
-        match known {
+    let mut filling =
+        Interpolation { speeds, exact: &exact, regime: &regime, rates: vec![None; speeds.len()] };
+    if let Some(last) = speeds.len().checked_sub(1) {
+        filling.run_at(0)?;
+        filling.run_at(last)?;
+        filling.stretch(0, last, RATE_BISECTIONS)?;
+    }
+    Ok(filling.rates.into_iter().map(|rates| rates.expect("every speed is filled")).collect())
+}
+
+/// The state of [`interpolate_rates`]: the rates found so far, by speed.
+struct Interpolation<'a, E, R> {
+    speeds: &'a [f64],
+    exact: &'a E,
+    regime: &'a R,
+    rates: Vec<Option<ThermalRates>>,
+}
+
+impl<E, R> Interpolation<'_, E, R>
+where
+    E: Fn(f64) -> Result<ThermalRates, SweepError>,
+    R: Fn(f64) -> Result<RateRegime, SweepError>,
+{
+    /// The model at speed `k` (once).
+    fn run_at(&mut self, k: usize) -> Result<ThermalRates, SweepError> {
+        match self.rates[k] {
             Some(rates) => Ok(rates),
             None => {
-                let rates = exact(f)?;
-                computed.borrow_mut().push((f, rates));
+                let rates = (self.exact)(self.speeds[k])?;
+                self.rates[k] = Some(rates);
                 Ok(rates)
             }
         }
-    };
-    if speeds.len() >= MIN_INTERPOLATED_SPEEDS
-        && let Some(rates) = interpolated_run(speeds, &exact, RATE_NODE_SPACING)?
-    {
-        return Ok(rates);
     }
-    let regimes = speeds.iter().map(|&f| regime(f)).collect::<Result<Vec<_>, _>>()?;
-    let mut rates = Vec::with_capacity(speeds.len());
-    let mut start = 0;
-    while start < speeds.len() {
-        let end = start + regimes[start..].iter().take_while(|&&r| r == regimes[start]).count();
-        let run = &speeds[start..end];
-        let interpolated = if run.len() >= MIN_INTERPOLATED_REGIME {
-            interpolated_run(run, &exact, RATE_NODE_SPACING.min(run.len() - 1))?
-        } else {
-            None
-        };
-        match interpolated {
-            Some(run_rates) => rates.extend(run_rates),
-            None => {
-                for &f in run {
-                    rates.push(exact(f)?);
+
+    /// Fills the speeds strictly between `lo` and `hi`, where the model ran.
+    fn stretch(&mut self, lo: usize, hi: usize, bisections: u32) -> Result<(), SweepError> {
+        if hi - lo + 1 < MIN_INTERPOLATED_REGIME {
+            for k in lo + 1..hi {
+                self.run_at(k)?;
+            }
+            return Ok(());
+        }
+        if self.line_holds(lo, hi)? {
+            return Ok(());
+        }
+        let mid = (lo + hi) / 2;
+        if bisections > 0 {
+            self.stretch(lo, mid, bisections - 1)?;
+            return self.stretch(mid, hi, bisections - 1);
+        }
+        let mut start = lo;
+        while start <= hi {
+            let here = (self.regime)(self.speeds[start])?;
+            let mut end = start;
+            while end < hi && (self.regime)(self.speeds[end + 1])? == here {
+                end += 1;
+            }
+            self.run_at(start)?;
+            self.run_at(end)?;
+            if !self.line_holds(start, end)? {
+                for k in start..=end {
+                    self.run_at(k)?;
                 }
             }
+            start = end + 1;
         }
-        start = end;
+        Ok(())
     }
-    // A speed the model ran at (a node or check point of the whole run, or
-    // of a piece that failed) keeps its exact rates.
-    for (rate, &f) in rates.iter_mut().zip(speeds) {
-        if let Some(&(_, exact)) = computed.borrow().iter().find(|(g, _)| g.to_bits() == f.to_bits()) {
-            *rate = exact;
-        }
-    }
-    Ok(rates)
-}
 
-/// The rates at `speeds` (at least 3) from `exact` at every `spacing`-th
-/// speed and the last, interpolated by the polynomial through those nodes
-/// elsewhere (Lagrange form in α − 1 and 1 − β, on f − f₀), with `exact`
-/// also at the midpoint of every interval between nodes; None when a
-/// midpoint is off by more than [`RATE_CHECK_TOLERANCE`].
-fn interpolated_run(
-    speeds: &[f64],
-    exact: &impl Fn(f64) -> Result<ThermalRates, SweepError>,
-    spacing: usize,
-) -> Result<Option<Vec<ThermalRates>>, SweepError> {
-    let n = speeds.len();
-    let mut nodes: Vec<usize> = (0..n).step_by(spacing).collect();
-    if nodes.last() != Some(&(n - 1)) {
-        nodes.push(n - 1);
-    }
-    let mut known: Vec<Option<ThermalRates>> = vec![None; n];
-    for &k in &nodes {
-        known[k] = Some(exact(speeds[k])?);
-    }
-    let xs: Vec<f64> = nodes.iter().map(|&k| speeds[k] - speeds[0]).collect();
-    let deviations: Vec<[f64; 2]> = nodes
-        .iter()
-        .map(|&k| known[k].map(|r| [r.alpha - 1.0, 1.0 - r.beta]).expect("nodes are computed"))
-        .collect();
-    let interpolate = |f: f64| {
-        let x = f - speeds[0];
-        let mut sum = [0.0; 2];
-        for (i, (&xi, d)) in xs.iter().zip(&deviations).enumerate() {
-            let weight: f64 =
-                xs.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, &xj)| (x - xj) / (xi - xj)).product();
-            sum[0] += weight * d[0];
-            sum[1] += weight * d[1];
+    /// With the model at `lo` and `hi`: whether the line through them holds
+    /// at the middle speed (run exactly), and if so the speeds between
+    /// filled by the lines through the middle. Fewer than
+    /// [`MIN_INTERPOLATED_REGIME`] speeds never hold (they are all run).
+    fn line_holds(&mut self, lo: usize, hi: usize) -> Result<bool, SweepError> {
+        if hi - lo < 2 {
+            return Ok(true);
         }
-        ThermalRates { alpha: 1.0 + sum[0], beta: 1.0 - sum[1] }
-    };
-    for pair in nodes.windows(2) {
-        let k = (pair[0] + pair[1]) / 2;
-        if k == pair[0] {
-            continue;
+        if hi - lo + 1 < MIN_INTERPOLATED_REGIME {
+            return Ok(false);
         }
-        let want = exact(speeds[k])?;
-        let got = interpolate(speeds[k]);
+        let mid = (lo + hi) / 2;
+        let want = self.run_at(mid)?;
+        let got = self.line(lo, hi, self.speeds[mid]);
         let off = |got: f64, want: f64| (got - want).abs() > RATE_CHECK_TOLERANCE * want.abs() + f64::EPSILON;
         if off(got.alpha - 1.0, want.alpha - 1.0) || off(1.0 - got.beta, 1.0 - want.beta) {
-            return Ok(None);
+            return Ok(false);
         }
-        known[k] = Some(want);
+        for k in lo + 1..hi {
+            let (a, b) = if k < mid { (lo, mid) } else { (mid, hi) };
+            if self.rates[k].is_none() {
+                self.rates[k] = Some(self.line(a, b, self.speeds[k]));
+            }
+        }
+        Ok(true)
     }
-    Ok(Some(known.iter().zip(speeds).map(|(known, &f)| known.unwrap_or_else(|| interpolate(f))).collect()))
+
+    /// The line through the model's rates at `a` and `b` (in α − 1 and
+    /// 1 − β), at speed `f`.
+    fn line(&self, a: usize, b: usize, f: f64) -> ThermalRates {
+        let ends = [a, b].map(|k| self.rates[k].expect("the model ran at both ends"));
+        let t = (f - self.speeds[a]) / (self.speeds[b] - self.speeds[a]);
+        let lerp = |x0: f64, x1: f64| x0 + (x1 - x0) * t;
+        let alpha = lerp(ends[0].alpha - 1.0, ends[1].alpha - 1.0);
+        let beta = lerp(1.0 - ends[0].beta, 1.0 - ends[1].beta);
+        ThermalRates { alpha: 1.0 + alpha, beta: 1.0 - beta }
+    }
 }
 
 /// Counts an uncertified cell under its reason.
@@ -265,7 +374,7 @@ pub fn compute_unit(map: &MapPlan, unit: UnitId) -> Result<UnitResult, SweepErro
     let def = map.def();
     let speed_indices = map.unit_speeds(unit.index);
     let speeds: Vec<f64> = speed_indices.clone().map(|k| def.speeds().at(k)).collect();
-    let rates = rates_at_speeds(def, &speeds)?;
+    let rates = unit_rates(map, unit.index)?;
     let options = RootOptions::default();
     let strips = def.hot_spots().len();
     let mut per_strip: Vec<Vec<Cell>> = vec![Vec::with_capacity(speeds.len()); strips];
@@ -349,14 +458,14 @@ mod tests {
         })
     }
 
-    /// Units of the thermal-rates paper sweep at its slowest, a middle and
-    /// its fastest speeds: α − 1 and 1 − β within 0.1 % of the model at
-    /// every speed, exact where the model ran, which is at a fraction of
-    /// the speeds (at 10 Hz, where the whole unit fails its checks, in
-    /// runs of one regime).
+    /// Intervals of 64 speeds of the thermal-rates paper sweep at its
+    /// slowest, a middle and its fastest speeds: α − 1 and 1 − β within
+    /// 0.1 % of the model at every speed, exact where the model ran, which
+    /// is at 3 to 5 of the 64 speeds (at 10 Hz, where the line through the
+    /// ends misses, after one halving).
     #[test]
     fn interpolated_rates_follow_the_thermal_model() {
-        for (first, most_calls) in [(10.0, 24), (41.0, 5), (99.37, 5)] {
+        for (first, most_calls) in [(10.0, 5), (41.0, 3), (99.37, 3)] {
             let speeds: Vec<f64> = (0..64).map(|k| first + 0.01 * f64::from(k)).collect();
             let called = std::cell::RefCell::new(Vec::new());
             let counted = |f: f64| {
@@ -380,6 +489,58 @@ mod tests {
         }
     }
 
+    /// The rates of a thermal-rates map's units come from intervals of its
+    /// speed grid, so they are the same bits whichever units share a plan
+    /// (and its model runs) and in whatever order they are computed; the
+    /// units share the intervals' end nodes, so that the model runs about
+    /// twice per interval; every speed stays within 0.1 % of the model.
+    #[test]
+    fn unit_rates_come_from_the_map_s_intervals() {
+        let text = r#"{"speed_hz": {"from": 41, "to": 42.99, "step": 0.01}, "hot_spots": {"from": 1, "to": 1},
+            "rates": {"mode": "thermal", "braking_time_s": 10, "refine": 4}}"#;
+        let def = crate::parse_sweep(text, "t", std::path::Path::new(".")).unwrap();
+        let shared = crate::Plan::single(def.clone());
+        let map = &shared.maps()[0];
+        assert_eq!(map.units(), 4); // 200 speeds: 64, 64, 64 and 8
+        let mut speeds = Vec::new();
+        let mut rates = Vec::new();
+        let mut alone_runs = 0;
+        for unit in (0..map.units()).rev() {
+            let alone = crate::Plan::single(def.clone());
+            let own = unit_rates(&alone.maps()[0], unit).unwrap();
+            alone_runs += alone.maps()[0].thermal_runs().len();
+            let with_neighbours = unit_rates(map, unit).unwrap();
+            assert_eq!(own, with_neighbours, "unit {unit}");
+            speeds.splice(0..0, map.unit_speeds(unit).map(|k| def.speeds().at(k)));
+            rates.splice(0..0, own);
+        }
+        // Intervals 0..=63, 63..=126, 126..=189 and 189..=199: five nodes
+        // and four first check points for 200 speeds, and the halvings of
+        // the stretches whose lines missed; each unit alone needs its
+        // intervals again: units 1 and 2 both need interval 2, units 2 and
+        // 3 interval 3.
+        assert_eq!(map.thermal_runs().len(), 19);
+        assert_eq!(alone_runs, 36);
+        for (&f, got) in speeds.iter().zip(&rates).step_by(7) {
+            let want = paper_rates(f).unwrap();
+            let relative = |got: f64, want: f64| ((got - want) / want).abs();
+            assert!(relative(got.alpha - 1.0, want.alpha - 1.0) < 1e-3, "{f} Hz: {got:?} vs {want:?}");
+            assert!(relative(1.0 - got.beta, 1.0 - want.beta) < 1e-3, "{f} Hz: {got:?} vs {want:?}");
+        }
+        assert_eq!(rates[63], paper_rates(speeds[63]).unwrap(), "a node is exact");
+        let fixed = crate::parse_sweep(
+            r#"{"speed_hz": {"from": 41, "to": 41.5, "step": 0.01}, "hot_spots": {"from": 1, "to": 1}}"#,
+            "t",
+            std::path::Path::new("."),
+        )
+        .unwrap();
+        let plan = crate::Plan::single(fixed);
+        let rates = unit_rates(&plan.maps()[0], 0).unwrap();
+        assert_eq!(rates.len(), 51);
+        assert!(rates.iter().all(|r| *r == ThermalRates { alpha: 1.0, beta: 1.0 }));
+        assert!(plan.maps()[0].thermal_runs().is_empty());
+    }
+
     /// A jump between nodes fails a check point; the speeds are then taken
     /// by regime, and a jump inside a regime makes that regime exact.
     /// Regimes shorter than [`MIN_INTERPOLATED_REGIME`] are exact.
@@ -401,19 +562,30 @@ mod tests {
         for (&f, got) in speeds.iter().zip(&rates) {
             assert!(close(got, jumpy(f).unwrap()), "{f} Hz: {got:?}");
         }
-        // A jump the regimes do not know of: exact everywhere.
-        let calls = std::cell::Cell::new(0);
+        // A jump the regimes do not know of: two halvings narrow it to
+        // 40.15..=40.31 Hz, whose one regime fails its check, so those 17
+        // speeds are exact; 40.07, 40.27 and 40.47 Hz check the lines
+        // elsewhere. Every speed right.
+        let called = std::cell::RefCell::new(Vec::new());
         let counted = |f: f64| {
-            calls.set(calls.get() + 1);
+            called.borrow_mut().push(f);
             jumpy(f)
         };
         let rates = interpolate_rates(&speeds, counted, one_regime).unwrap();
         for (&f, got) in speeds.iter().zip(&rates) {
             assert_eq!(*got, jumpy(f).unwrap(), "{f} Hz");
         }
-        assert_eq!(calls.get(), speeds.len());
+        let mut called = called.take();
+        called.sort_by(f64::total_cmp);
+        let mut want: Vec<f64> = [0, 7, 47, 63].into_iter().chain(15..=31).map(|k| speeds[k]).collect();
+        want.sort_by(f64::total_cmp);
+        assert_eq!(called, want);
         let short = &speeds[..MIN_INTERPOLATED_REGIME - 1];
-        calls.set(0);
+        let calls = std::cell::Cell::new(0);
+        let counted = |f: f64| {
+            calls.set(calls.get() + 1);
+            jumpy(f)
+        };
         interpolate_rates(short, counted, one_regime).unwrap();
         assert_eq!(calls.get(), short.len());
     }

@@ -3,7 +3,7 @@
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 
-use rayon::prelude::*;
+use judder_results::UnitResult;
 
 use crate::SweepError;
 use crate::compute::compute_unit;
@@ -55,6 +55,11 @@ pub struct ExecuteReport {
     pub verified: Vec<Option<VerifiedUnit>>,
 }
 
+/// What [`execute_with`] hands its caller of each unit it computed (not of
+/// those resumed): the unit, its result and its block of roots.csv
+/// (bytes, rows), after the checkpoint was saved. Called from any worker.
+pub type OnComputed<'a> = dyn Fn(UnitId, UnitResult, Vec<u8>, u64) -> Result<(), SweepError> + Sync + 'a;
+
 /// Computes the units `selection` of `plan` on the current rayon pool and
 /// saves each into `store` as soon as it is done; with `resume`, a unit with
 /// a valid checkpoint is taken from it instead (its rows block checked
@@ -71,35 +76,79 @@ pub fn execute(
     cancel: &Cancel,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<ExecuteReport, SweepError> {
+    execute_with(plan, selection, store, resume, cancel, progress, &|_, _, _, _| Ok(()))
+}
+
+/// What became of a unit: its global index and the digests of its files.
+type UnitOutcome = Result<(usize, VerifiedUnit), SweepError>;
+
+/// [`execute`], handing every unit computed to `on_computed` once it is
+/// saved. The workers take the units of `selection` in order, each the
+/// next not started, so that they finish nearly in order (a merge fed by
+/// `on_computed` then rarely waits). An error of `on_computed` ends the
+/// run like an error of the unit.
+pub fn execute_with(
+    plan: &Plan,
+    selection: &[UnitId],
+    store: &Store,
+    resume: bool,
+    cancel: &Cancel,
+    progress: &(dyn Fn(u64) + Sync),
+    on_computed: &OnComputed<'_>,
+) -> Result<ExecuteReport, SweepError> {
     let done = AtomicU64::new(0);
     let resumed = AtomicUsize::new(0);
-    let digests: Vec<Option<(usize, VerifiedUnit)>> = selection
-        .par_iter()
-        .with_max_len(1)
-        .map(|&unit| {
-            if cancel.is_cancelled() {
-                return Ok(None);
+    let next = AtomicUsize::new(0);
+    let run_unit = |unit: UnitId| -> UnitOutcome {
+        let map = &plan.maps()[unit.map];
+        let global = map.first_unit() + unit.index;
+        let (cells, digest) = match resume.then(|| store.load_with_digest(plan, unit)).flatten() {
+            Some((checkpoint, digest)) => {
+                resumed.fetch_add(1, Ordering::Relaxed);
+                let rows = store.rows(plan, unit, &checkpoint)?;
+                (checkpoint.unit.cells.len() as u64, digest.with_rows(&rows))
             }
-            let map = &plan.maps()[unit.map];
-            let global = map.first_unit() + unit.index;
-            let (cells, digest) = match resume.then(|| store.load_with_digest(plan, unit)).flatten() {
-                Some((checkpoint, digest)) => {
-                    resumed.fetch_add(1, Ordering::Relaxed);
-                    let rows = store.rows(plan, unit, &checkpoint)?;
-                    (checkpoint.unit.cells.len() as u64, digest.with_rows(&rows))
-                }
-                None => {
-                    let result = compute_unit(map, unit)?;
-                    let (rows, count) = unit_rows(plan, unit, &result);
-                    let digest = store.save(plan, unit, &result, &rows, count)?;
-                    (result.cells.len() as u64, digest)
-                }
-            };
-            progress(done.fetch_add(cells, Ordering::Relaxed) + cells);
-            Ok::<_, SweepError>(Some((global, digest)))
-        })
-        .collect::<Result<_, _>>()?;
-    let finished = digests.iter().flatten().count();
+            None => {
+                let result = compute_unit(map, unit)?;
+                let (rows, count) = unit_rows(plan, unit, &result);
+                let digest = store.save(plan, unit, &result, &rows, count)?;
+                let cells = result.cells.len() as u64;
+                on_computed(unit, result, rows, count)?;
+                (cells, digest)
+            }
+        };
+        progress(done.fetch_add(cells, Ordering::Relaxed) + cells);
+        Ok((global, digest))
+    };
+    // One slot per unit of the selection, filled by whichever worker took it.
+    let slots: Vec<std::sync::Mutex<Option<UnitOutcome>>> =
+        selection.iter().map(|_| std::sync::Mutex::new(None)).collect();
+    rayon::broadcast(|_| {
+        loop {
+            if cancel.is_cancelled() {
+                return;
+            }
+            let k = next.fetch_add(1, Ordering::Relaxed);
+            let Some(&unit) = selection.get(k) else { return };
+            let outcome = run_unit(unit);
+            let failed = outcome.is_err();
+            *slots[k].lock().unwrap_or_else(std::sync::PoisonError::into_inner) = Some(outcome);
+            if failed {
+                // The first error (in the selection's order) is returned;
+                // no further unit starts.
+                next.store(selection.len(), Ordering::Relaxed);
+                return;
+            }
+        }
+    });
+    let mut digests = Vec::with_capacity(selection.len());
+    for slot in slots {
+        match slot.into_inner().unwrap_or_else(std::sync::PoisonError::into_inner) {
+            Some(outcome) => digests.push(outcome?),
+            None => break,
+        }
+    }
+    let finished = digests.len();
     if finished < selection.len() {
         return Err(SweepError::Cancelled {
             dir: store.dir().to_owned(),
@@ -108,7 +157,7 @@ pub fn execute(
         });
     }
     let mut verified = vec![None; plan.unit_count()];
-    for (global, digest) in digests.into_iter().flatten() {
+    for (global, digest) in digests {
         verified[global] = Some(digest);
     }
     let resumed_units = resumed.into_inner();

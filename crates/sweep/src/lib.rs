@@ -12,7 +12,9 @@
 //!    shard's;
 //! 3. **merge** — [`merge::merge_map`]: checks that every unit of a map is
 //!    in the store, assembles them by index, analyses the bands and writes
-//!    the files.
+//!    the files. [`run_sweep`] runs it beside the execution
+//!    ([`execute::execute_with`], [`merge::MergeBeside`]): the units it
+//!    computes are merged as they come in order, the rest from the store.
 //!
 //! [`run_sweep`] is the three in a row. Units are independent and ordered,
 //! so every output file is byte-identical for any thread count and after an
@@ -146,7 +148,29 @@ pub fn run_sweep(
     let plan = Plan::single(def.clone());
     pool.install(|| {
         let units: Vec<UnitId> = plan.all_units().collect();
-        let executed = execute::execute(&plan, &units, &store, options.resume, &options.cancel, progress)?;
+        // The units computed are merged as they come in order, beside the
+        // grid; resumed units and any the merge fell behind on are loaded
+        // from their checkpoints after it.
+        let merge = merge::MergeBeside::new(&plan, 0, out, options.roots);
+        let on_computed = |unit, result, rows, row_count| {
+            merge.offer(merge::LoadedUnit::computed(
+                &plan,
+                unit,
+                result,
+                rows,
+                row_count,
+                options.roots.parquet(),
+            ))
+        };
+        let executed = execute::execute_with(
+            &plan,
+            &units,
+            &store,
+            options.resume,
+            &options.cancel,
+            progress,
+            &on_computed,
+        )?;
         let run = RunContext {
             started,
             grid_s: started.elapsed().as_secs_f64(),
@@ -155,7 +179,7 @@ pub fn run_sweep(
             shards: None,
             roots: options.roots,
         };
-        let report = merge::merge_map(&plan, 0, &store.clone().with_verified(executed.verified), out, run)?;
+        let report = merge.finish(&store.clone().with_verified(executed.verified), run, &[])?;
         store.remove()?;
         Ok(report)
     })

@@ -1,7 +1,9 @@
 //! Assembling the files of a map from its units' checkpoints: roots.csv
 //! and/or roots.parquet, bands.json, rates.csv and summary.json.
 
+use std::collections::BTreeMap;
 use std::path::Path;
+use std::sync::{Mutex, PoisonError};
 use std::time::Instant;
 
 use judder_io::{AtomicFile, ParamsDocument};
@@ -9,8 +11,8 @@ use judder_model::{ThermalRates, natural_modes};
 use judder_results::{
     BANDS_JSON, BandsFile, CRITICAL_SPEEDS_CSV, Counts, FileEntry, GROWTH_MAP_CSV, HashingWriter,
     NaturalModeDoc, PEAKS_CSV, RATES_CSV, ROOTS_CSV, RateRow, RootRow, RootsFormat, RootsParquetWriter, Row,
-    RunInfo, SENSITIVITIES_JSON, SUMMARY_JSON, SWEEP_RUN, Summary, SweepInfo, WorkStats, begin_run,
-    finish_run, rows_block, to_json_text,
+    RunInfo, SENSITIVITIES_JSON, SUMMARY_JSON, SWEEP_RUN, Summary, SweepInfo, UnitResult, WorkStats,
+    begin_run, finish_run, rows_block, to_json_text,
 };
 
 use crate::bands::BandAnalysis;
@@ -71,231 +73,453 @@ pub fn merge_map_with(
     run: RunContext,
     extra: &[(&str, Vec<u8>)],
 ) -> Result<MapReport, SweepError> {
-    let m = &plan.maps()[map];
-    let def = m.def();
-    let units: Vec<UnitId> = (0..m.units()).map(|index| UnitId { map, index }).collect();
-    let strips = def.hot_spots().len();
-    let thermal = matches!(def.rates(), RatesSpec::Thermal { .. });
-    // Streamed into temporary files, renamed into place after the last
-    // unit: a missing unit leaves the directory as it was.
-    let mut roots_file = if run.roots.csv() { Some(HashedFile::create(out, ROOTS_CSV)?) } else { None };
-    let mut parquet_file = if run.roots.parquet() { Some(RootsParquetWriter::create(out)?) } else { None };
-    let mut map_file = HashedFile::create(out, GROWTH_MAP_CSV)?;
-    let header: Vec<String> = std::iter::once("speed_hz".to_owned())
-        .chain(def.hot_spots().iter().map(|n| format!("n{n}")))
-        .collect();
-    map_file.write(format!("{}\n", header.join(",")).as_bytes(), 1)?;
-    let mut rates_file = if thermal { Some(HashedFile::create(out, RATES_CSV)?) } else { None };
-    if let Some(file) = roots_file.as_mut() {
-        file.write(format!("{}\n", RootRow::header_line()).as_bytes(), 1)?;
+    let mut merger = MapMerger::create(plan, map, out, run.roots)?;
+    merger.merge_rest(store, BTreeMap::new())?;
+    merger.finish(out, run, extra)
+}
+
+/// A map's merge under way: the streamed files (roots, growth map, rates)
+/// open as temporary files and the band analysis, fed the units strictly
+/// in order ([`Self::consume`]), then finished into the committed files
+/// and the manifest ([`Self::finish`]). [`merge_map`] feeds it from the
+/// checkpoints; a sweep run feeds it the units its workers compute as they
+/// come in order ([`MergeBeside`]), so that the merge's serial work
+/// runs beside the grid instead of after it. Either way the files are the
+/// same bytes: a unit's rows come from the same result.
+pub struct MapMerger<'a> {
+    plan: &'a Plan,
+    map: usize,
+    roots_file: Option<HashedFile>,
+    parquet_file: Option<RootsParquetWriter>,
+    map_file: HashedFile,
+    rates_file: Option<HashedFile>,
+    analysis: BandAnalysis<'a>,
+    work: WorkStats,
+    roots: u64,
+    /// Local index of the next unit to consume.
+    next: usize,
+    /// Units consumed since the syncing thread was last told.
+    unsynced: usize,
+    /// Tells the syncing thread that a batch was written; it ends with an
+    /// error or when this is dropped.
+    batch_written: Option<std::sync::mpsc::Sender<()>>,
+    syncing: Option<std::thread::JoinHandle<Result<(), SweepError>>>,
+}
+
+impl<'a> MapMerger<'a> {
+    /// Creates the streamed files of map `map` in `out` (as temporary files:
+    /// nothing is in place before [`Self::finish`]) and writes their header
+    /// lines; `roots` says which roots files.
+    pub fn create(plan: &'a Plan, map: usize, out: &Path, roots: RootsFormat) -> Result<Self, SweepError> {
+        let def = plan.maps()[map].def();
+        let mut roots_file = if roots.csv() { Some(HashedFile::create(out, ROOTS_CSV)?) } else { None };
+        let parquet_file = if roots.parquet() { Some(RootsParquetWriter::create(out)?) } else { None };
+        let mut map_file = HashedFile::create(out, GROWTH_MAP_CSV)?;
+        let header: Vec<String> = std::iter::once("speed_hz".to_owned())
+            .chain(def.hot_spots().iter().map(|n| format!("n{n}")))
+            .collect();
+        map_file.write(format!("{}\n", header.join(",")).as_bytes(), 1)?;
+        let thermal = matches!(def.rates(), RatesSpec::Thermal { .. });
+        let mut rates_file = if thermal { Some(HashedFile::create(out, RATES_CSV)?) } else { None };
+        if let Some(file) = roots_file.as_mut() {
+            file.write(format!("{}\n", RootRow::header_line()).as_bytes(), 1)?;
+        }
+        if let Some(file) = rates_file.as_mut() {
+            file.write(format!("{}\n", RateRow::header_line()).as_bytes(), 1)?;
+        }
+        // What each batch wrote goes to the disk on a thread of its own
+        // (tens of ms for the paper sweep's 57 MB), so that the syncs
+        // before the commit have only the last batch to wait for.
+        let handles = roots_file
+            .iter()
+            .chain([&map_file])
+            .chain(rates_file.iter())
+            .map(HashedFile::sync_handle)
+            .collect::<Result<Vec<_>, _>>()?;
+        let (batch_written, batches_written) = std::sync::mpsc::channel::<()>();
+        let syncing = std::thread::spawn(move || sync_while_written(&handles, &batches_written));
+        Ok(Self {
+            plan,
+            map,
+            roots_file,
+            parquet_file,
+            map_file,
+            rates_file,
+            analysis: BandAnalysis::new(def),
+            work: WorkStats::default(),
+            roots: 0,
+            next: 0,
+            unsynced: 0,
+            batch_written: Some(batch_written),
+            syncing: Some(syncing),
+        })
     }
-    if let Some(file) = rates_file.as_mut() {
-        file.write(format!("{}\n", RateRow::header_line()).as_bytes(), 1)?;
+
+    /// The next unit to consume; None when all were.
+    pub fn next_unit(&self) -> Option<UnitId> {
+        (self.next < self.plan.maps()[self.map].units()).then_some(UnitId { map: self.map, index: self.next })
     }
-    // Handles that sync the streamed files while the merge writes them.
-    let handles = roots_file
-        .iter()
-        .chain([&map_file])
-        .chain(rates_file.iter())
-        .map(HashedFile::sync_handle)
-        .collect::<Result<Vec<_>, _>>()?;
-    let mut analysis = BandAnalysis::new(def);
-    let mut work = WorkStats::default();
-    let mut roots = 0;
-    let mut consume = |loaded: Vec<LoadedUnit>| -> Result<(), SweepError> {
-        for LoadedUnit { unit, checkpoint, rows, root_rows, growth_map } in loaded {
-            if let Some(file) = roots_file.as_mut() {
-                file.write(&rows, checkpoint.rows)?;
-            }
-            if let Some(file) = parquet_file.as_mut() {
-                file.write_group(&root_rows)?;
-            }
-            map_file.write(&growth_map, m.unit_speeds(unit.index).len() as u64)?;
-            roots += checkpoint.rows;
-            let result = &checkpoint.unit;
-            work.add(&result.stats);
-            let per_strip = result.cells.len() / strips;
-            let mut rate_rows = Vec::new();
-            for (j, k) in m.unit_speeds(unit.index).enumerate() {
-                let cells: Vec<&judder_results::Cell> =
-                    (0..strips).map(|strip| &result.cells[strip * per_strip + j]).collect();
-                let rates = match def.rates() {
-                    RatesSpec::Fixed { alpha, beta } => ThermalRates { alpha, beta },
-                    RatesSpec::Thermal { .. } => {
-                        let [alpha, beta] = result.rates[j];
-                        rate_rows.push(RateRow { speed_hz: def.speeds().at(k), alpha, beta });
-                        ThermalRates { alpha, beta }
-                    }
-                };
-                analysis.push(k, &cells, rates);
-            }
-            if let Some(file) = rates_file.as_mut() {
-                file.write(&rows_block(&rate_rows), rate_rows.len() as u64)?;
+
+    /// Writes the next unit's rows into the streamed files and its cells
+    /// into the band analysis.
+    pub fn consume(&mut self, loaded: LoadedUnit) -> Result<(), SweepError> {
+        let LoadedUnit { unit, result, rows, row_count, root_rows, growth_map } = loaded;
+        assert_eq!(Some(unit), self.next_unit(), "units are merged in order");
+        let m = &self.plan.maps()[self.map];
+        let def = m.def();
+        if let Some(file) = self.roots_file.as_mut() {
+            file.write(&rows, row_count)?;
+        }
+        if let Some(file) = self.parquet_file.as_mut() {
+            file.write_group(&root_rows)?;
+        }
+        self.map_file.write(&growth_map, m.unit_speeds(unit.index).len() as u64)?;
+        self.roots += row_count;
+        self.work.add(&result.stats);
+        let strips = def.hot_spots().len();
+        let per_strip = result.cells.len() / strips;
+        let mut rate_rows = Vec::new();
+        for (j, k) in m.unit_speeds(unit.index).enumerate() {
+            let cells: Vec<&judder_results::Cell> =
+                (0..strips).map(|strip| &result.cells[strip * per_strip + j]).collect();
+            let rates = match def.rates() {
+                RatesSpec::Fixed { alpha, beta } => ThermalRates { alpha, beta },
+                RatesSpec::Thermal { .. } => {
+                    let [alpha, beta] = result.rates[j];
+                    rate_rows.push(RateRow { speed_hz: def.speeds().at(k), alpha, beta });
+                    ThermalRates { alpha, beta }
+                }
+            };
+            self.analysis.push(k, &cells, rates);
+        }
+        if let Some(file) = self.rates_file.as_mut() {
+            file.write(&rows_block(&rate_rows), rate_rows.len() as u64)?;
+        }
+        self.next += 1;
+        self.unsynced += 1;
+        if self.unsynced >= LOAD_BATCH_PER_THREAD * rayon::current_num_threads() {
+            self.unsynced = 0;
+            if let Some(sender) = &self.batch_written {
+                // The syncing thread only ends with an error, which
+                // `finish` returns.
+                let _ = sender.send(());
             }
         }
         Ok(())
-    };
-    // Units are loaded (read, checked, growth-map rows formatted) a batch
-    // at a time on the pool while the previous batch is written, so memory
-    // holds two batches whatever the grid. What each batch wrote goes to the
-    // disk on a thread of its own meanwhile (tens of ms for the paper
-    // sweep's 57 MB), so that the syncs before the commit have only the
-    // last batch to wait for.
-    let batches: Vec<&[UnitId]> =
-        units.chunks(LOAD_BATCH_PER_THREAD * rayon::current_num_threads()).collect();
-    let (batch_written, batches_written) = std::sync::mpsc::channel::<()>();
-    std::thread::scope(|scope| {
-        let syncing = scope.spawn(move || sync_while_written(&handles, &batches_written));
+    }
+
+    /// Consumes every unit not consumed yet, in order: those in `pending`
+    /// (by local index) as they are, the others loaded from `store` (read,
+    /// checked, growth-map rows formatted) a batch at a time on the pool
+    /// while the previous batch is written, so that memory holds two
+    /// batches whatever the grid. The first unit without a valid
+    /// checkpoint is an error.
+    pub fn merge_rest(
+        &mut self,
+        store: &Store,
+        mut pending: BTreeMap<usize, LoadedUnit>,
+    ) -> Result<(), SweepError> {
+        let map = self.map;
+        let plan = self.plan;
+        let parquet = self.parquet_file.is_some();
+        let units: Vec<UnitId> =
+            (self.next..plan.maps()[map].units()).map(|index| UnitId { map, index }).collect();
+        let batches: Vec<&[UnitId]> =
+            units.chunks(LOAD_BATCH_PER_THREAD * rayon::current_num_threads()).collect();
+        let load = |batch: &[UnitId], pending: &mut BTreeMap<usize, LoadedUnit>| {
+            let taken: Vec<Option<LoadedUnit>> =
+                batch.iter().map(|unit| pending.remove(&unit.index)).collect();
+            load_units(plan, store, batch, taken, parquet)
+        };
         let mut next = match batches.first() {
-            Some(batch) => load_units(plan, store, batch, run.roots.parquet())?,
+            Some(batch) => load(batch, &mut pending)?,
             None => Vec::new(),
         };
         for k in 0..batches.len() {
             let current = std::mem::take(&mut next);
+            let after = batches.get(k + 1).map(|batch| {
+                let taken: Vec<Option<LoadedUnit>> =
+                    batch.iter().map(|unit| pending.remove(&unit.index)).collect();
+                (*batch, taken)
+            });
             let (written, loaded) = rayon::join(
-                || consume(current),
+                || current.into_iter().try_for_each(|unit| self.consume(unit)),
                 || {
-                    batches
-                        .get(k + 1)
-                        .map_or(Ok(Vec::new()), |batch| load_units(plan, store, batch, run.roots.parquet()))
+                    after.map_or(Ok(Vec::new()), |(batch, taken)| {
+                        load_units(plan, store, batch, taken, parquet)
+                    })
                 },
             );
             written?;
             next = loaded?;
-            // The syncing thread only ends with an error, returned below.
-            let _ = batch_written.send(());
         }
-        drop(batch_written);
-        syncing.join().expect("syncing files does not panic")
-    })?;
-    begin_run(out, SWEEP_RUN)?;
-    let mut files = Vec::with_capacity(extra.len() + 8);
-    for (name, bytes) in extra {
-        judder_io::atomic_write(&out.join(name), bytes)?;
-        files.push(FileEntry::of_bytes(name, bytes));
+        Ok(())
     }
-    // The streamed files go to the disk (their fsync, tens of ms for the
-    // paper sweep's 57 MB) on another thread while the bands are refined.
-    let (bands_output, bands_s, synced) = std::thread::scope(|scope| {
-        let syncing = scope.spawn(|| {
-            roots_file
-                .iter_mut()
-                .chain([&mut map_file])
-                .chain(rates_file.iter_mut())
-                .try_for_each(HashedFile::sync)
+
+    /// Refines the bands and commits every file of the map into `out`
+    /// (plus `extra`, name and bytes), summary.json and the manifest last.
+    /// Every unit must have been consumed.
+    pub fn finish(
+        mut self,
+        out: &Path,
+        run: RunContext,
+        extra: &[(&str, Vec<u8>)],
+    ) -> Result<MapReport, SweepError> {
+        assert_eq!(self.next_unit(), None, "every unit is merged before the files are committed");
+        drop(self.batch_written.take());
+        self.syncing
+            .take()
+            .expect("the syncing thread runs until finish")
+            .join()
+            .expect("syncing files does not panic")?;
+        let MapMerger {
+            plan,
+            map,
+            mut roots_file,
+            parquet_file,
+            mut map_file,
+            mut rates_file,
+            analysis,
+            work,
+            roots,
+            ..
+        } = self;
+        let m = &plan.maps()[map];
+        let def = m.def();
+        let strips = def.hot_spots().len();
+        begin_run(out, SWEEP_RUN)?;
+        let mut files = Vec::with_capacity(extra.len() + 8);
+        for (name, bytes) in extra {
+            judder_io::atomic_write(&out.join(name), bytes)?;
+            files.push(FileEntry::of_bytes(name, bytes));
+        }
+        // The streamed files go to the disk (their fsync, tens of ms for the
+        // paper sweep's 57 MB) on another thread while the bands are refined.
+        let (bands_output, bands_s, synced) = std::thread::scope(|scope| {
+            let syncing = scope.spawn(|| {
+                roots_file
+                    .iter_mut()
+                    .chain([&mut map_file])
+                    .chain(rates_file.iter_mut())
+                    .try_for_each(HashedFile::sync)
+            });
+            let bands_started = Instant::now();
+            let bands_output = analysis.finish();
+            let bands_s = bands_started.elapsed().as_secs_f64();
+            (bands_output, bands_s, syncing.join().expect("syncing files does not panic"))
         });
-        let bands_started = Instant::now();
-        let bands_output = analysis.finish();
-        let bands_s = bands_started.elapsed().as_secs_f64();
-        (bands_output, bands_s, syncing.join().expect("syncing files does not panic"))
-    });
-    synced?;
-    let crate::bands::BandsOutput { bands, stats: band_stats, sensitivities } = bands_output;
-    if let Some(file) = roots_file {
-        files.push(file.commit()?);
-    }
-    if let Some(file) = parquet_file {
-        files.push(file.commit()?);
-    }
-    files.push(map_file.commit()?);
-    if let Some(file) = rates_file {
-        files.push(file.commit()?);
-    }
-    let bands_file = BandsFile::new(bands, def.threshold_growth_per_s());
-    files.push(write_document(out, BANDS_JSON, &bands_file)?);
-    if let Some(sensitivities) = &sensitivities {
-        files.push(write_document(out, SENSITIVITIES_JSON, sensitivities)?);
-    }
-    let grid = [def.speeds().at(0), def.speeds().at(def.speeds().len() - 1)];
-    files.push(write_table(out, CRITICAL_SPEEDS_CSV, &bands_file.critical_speed_rows())?);
-    files.push(write_table(out, PEAKS_CSV, &bands_file.peak_rows(grid))?);
-    let speeds = def.speeds();
-    let summary = Summary {
-        schema_version: judder_results::SCHEMA_VERSION,
-        program: format!("judder {}", env!("CARGO_PKG_VERSION")),
-        sweep: SweepInfo {
-            name: def.name().to_owned(),
-            file_sha256: def.file_sha256().to_owned(),
-            definition: serde_json::to_value(def.file()).expect("sweep files serialise"),
-            speeds: speeds.len(),
-            speed_range_hz: [speeds.at(0), speeds.at(speeds.len() - 1)],
-            hot_spot_numbers: strips,
-            fingerprint: m.fingerprint().to_owned(),
-        },
-        params: ParamsDocument::full(def.params()),
-        natural_modes: natural_modes(&def.params().mechanical)
-            .iter()
-            .map(|mode| NaturalModeDoc { frequency_hz: mode.frequency_hz, shape: mode.shape })
-            .collect(),
-        vehicle: def.vehicle().map(judder_io::VehicleSection),
-        counts: Counts { roots, work, bands: band_stats },
-        run: RunInfo {
-            wall_time_s: run.started.elapsed().as_secs_f64(),
-            // A merge computes nothing (its own grid_s is 0): the grid took
-            // as long as its longest shard.
-            grid_s: match &run.shards {
-                Some(shards) => shards.iter().map(|s| s.grid_s).fold(run.grid_s, f64::max),
-                None => run.grid_s,
+        synced?;
+        let crate::bands::BandsOutput { bands, stats: band_stats, sensitivities } = bands_output;
+        if let Some(file) = roots_file {
+            files.push(file.commit()?);
+        }
+        if let Some(file) = parquet_file {
+            files.push(file.commit()?);
+        }
+        files.push(map_file.commit()?);
+        if let Some(file) = rates_file {
+            files.push(file.commit()?);
+        }
+        let bands_file = BandsFile::new(bands, def.threshold_growth_per_s());
+        files.push(write_document(out, BANDS_JSON, &bands_file)?);
+        if let Some(sensitivities) = &sensitivities {
+            files.push(write_document(out, SENSITIVITIES_JSON, sensitivities)?);
+        }
+        let grid = [def.speeds().at(0), def.speeds().at(def.speeds().len() - 1)];
+        files.push(write_table(out, CRITICAL_SPEEDS_CSV, &bands_file.critical_speed_rows())?);
+        files.push(write_table(out, PEAKS_CSV, &bands_file.peak_rows(grid))?);
+        let speeds = def.speeds();
+        let summary = Summary {
+            schema_version: judder_results::SCHEMA_VERSION,
+            program: format!("judder {}", env!("CARGO_PKG_VERSION")),
+            sweep: SweepInfo {
+                name: def.name().to_owned(),
+                file_sha256: def.file_sha256().to_owned(),
+                definition: serde_json::to_value(def.file()).expect("sweep files serialise"),
+                speeds: speeds.len(),
+                speed_range_hz: [speeds.at(0), speeds.at(speeds.len() - 1)],
+                hot_spot_numbers: strips,
+                fingerprint: m.fingerprint().to_owned(),
             },
-            bands_s,
-            write_s: run.started.elapsed().as_secs_f64() - run.grid_s,
-            threads: run.threads,
-            resumed_units: run.resumed_units,
-            shards: run.shards,
-        },
-    };
-    files.push(write_document(out, SUMMARY_JSON, &summary)?);
-    finish_run(out, SWEEP_RUN, m.fingerprint(), files)?;
-    Ok(MapReport { summary, bands: bands_file })
+            params: ParamsDocument::full(def.params()),
+            natural_modes: natural_modes(&def.params().mechanical)
+                .iter()
+                .map(|mode| NaturalModeDoc { frequency_hz: mode.frequency_hz, shape: mode.shape })
+                .collect(),
+            vehicle: def.vehicle().map(judder_io::VehicleSection),
+            counts: Counts { roots, work, bands: band_stats },
+            run: RunInfo {
+                wall_time_s: run.started.elapsed().as_secs_f64(),
+                // A merge computes nothing (its own grid_s is 0): the grid took
+                // as long as its longest shard.
+                grid_s: match &run.shards {
+                    Some(shards) => shards.iter().map(|s| s.grid_s).fold(run.grid_s, f64::max),
+                    None => run.grid_s,
+                },
+                bands_s,
+                write_s: run.started.elapsed().as_secs_f64() - run.grid_s,
+                threads: run.threads,
+                resumed_units: run.resumed_units,
+                shards: run.shards,
+            },
+        };
+        files.push(write_document(out, SUMMARY_JSON, &summary)?);
+        finish_run(out, SWEEP_RUN, m.fingerprint(), files)?;
+        Ok(MapReport { summary, bands: bands_file })
+    }
+}
+
+/// Units held at most by a [`MergeBeside`], per worker thread; beyond that
+/// the one furthest ahead of the merge is left to its checkpoint (the
+/// merge loads it from there), so that memory stays bounded when one unit
+/// takes long.
+pub const PENDING_PER_THREAD: usize = 4;
+
+/// A map's merge run beside the execution of its units: the units offered
+/// as they are computed, in whatever order ([`Self::offer`]), are merged in
+/// order by whichever worker finds the merger free; the others go back to
+/// computing. The streamed files are created when the first unit is
+/// merged. [`Self::finish`] merges the rest from the store (units resumed
+/// from checkpoints, units the merge fell behind on) and commits.
+pub struct MergeBeside<'a> {
+    plan: &'a Plan,
+    map: usize,
+    out: &'a Path,
+    roots: RootsFormat,
+    merger: Mutex<Option<MapMerger<'a>>>,
+    /// Units offered and not merged yet, by local index.
+    pending: Mutex<BTreeMap<usize, LoadedUnit>>,
+}
+
+impl<'a> MergeBeside<'a> {
+    /// The merge of map `map` of `plan` into `out`, writing the roots files
+    /// `roots`; nothing is created yet.
+    pub fn new(plan: &'a Plan, map: usize, out: &'a Path, roots: RootsFormat) -> Self {
+        Self { plan, map, out, roots, merger: Mutex::new(None), pending: Mutex::new(BTreeMap::new()) }
+    }
+
+    /// Takes unit `loaded` (computed just now): it waits until the units
+    /// before it are merged, and every unit that is next is merged now if
+    /// the merger is free.
+    pub fn offer(&self, loaded: LoadedUnit) -> Result<(), SweepError> {
+        let lock = || self.pending.lock().unwrap_or_else(PoisonError::into_inner);
+        {
+            let mut pending = lock();
+            pending.insert(loaded.unit.index, loaded);
+            if pending.len() > PENDING_PER_THREAD * rayon::current_num_threads() {
+                pending.pop_last();
+            }
+        }
+        loop {
+            // Busy: its holder merges what is next. Poisoned: the panic that
+            // poisoned it ends the run.
+            let Ok(mut merger) = self.merger.try_lock() else { return Ok(()) };
+            let mut next = merger.as_ref().map_or(Some(0), |m| m.next_unit().map(|unit| unit.index));
+            while let Some(index) = next {
+                let Some(loaded) = lock().remove(&index) else { break };
+                let merging = match merger.as_mut() {
+                    Some(merging) => merging,
+                    None => merger.insert(MapMerger::create(self.plan, self.map, self.out, self.roots)?),
+                };
+                merging.consume(loaded)?;
+                next = merging.next_unit().map(|unit| unit.index);
+            }
+            drop(merger);
+            // A unit that came in after the last look, while the merger was
+            // held, would otherwise wait for the next unit to finish.
+            match next {
+                Some(index) if lock().contains_key(&index) => continue,
+                _ => return Ok(()),
+            }
+        }
+    }
+
+    /// Merges the units not merged yet from `store` ([`MapMerger::merge_rest`])
+    /// and commits the files ([`MapMerger::finish`]).
+    pub fn finish(
+        self,
+        store: &Store,
+        run: RunContext,
+        extra: &[(&str, Vec<u8>)],
+    ) -> Result<MapReport, SweepError> {
+        let pending = self.pending.into_inner().unwrap_or_else(PoisonError::into_inner);
+        let mut merger = match self.merger.into_inner().unwrap_or_else(PoisonError::into_inner) {
+            Some(merger) => merger,
+            None => MapMerger::create(self.plan, self.map, self.out, self.roots)?,
+        };
+        merger.merge_rest(store, pending)?;
+        merger.finish(self.out, run, extra)
+    }
 }
 
 /// Units a merge loads at once per worker thread.
 const LOAD_BATCH_PER_THREAD: usize = 2;
 
-/// A unit read back for the merge.
-struct LoadedUnit {
+/// A unit ready for the merge: its results, its block of roots.csv and its
+/// rows of growth_map.csv.
+pub struct LoadedUnit {
     unit: UnitId,
-    checkpoint: judder_results::Checkpoint,
-    /// Its block of roots.csv.
+    result: UnitResult,
+    /// Its block of roots.csv, of `row_count` rows.
     rows: Vec<u8>,
+    row_count: u64,
     /// Its rows for roots.parquet (empty when none is written).
     root_rows: Vec<RootRow>,
     /// Its rows of growth_map.csv.
     growth_map: Vec<u8>,
 }
 
-/// Loads `batch` on the current pool, in order: each unit's valid
-/// checkpoint, rows block and growth-map rows; the first unit (in order)
-/// without a valid checkpoint is an error. With `parquet`, also each unit's
-/// rows as structs.
+impl LoadedUnit {
+    /// A unit of `plan` just computed (`result`) with its block of
+    /// roots.csv (`rows`, `row_count` rows): formats its growth-map rows,
+    /// and with `parquet` its rows as structs.
+    pub fn computed(
+        plan: &Plan,
+        unit: UnitId,
+        result: UnitResult,
+        rows: Vec<u8>,
+        row_count: u64,
+        parquet: bool,
+    ) -> Self {
+        let m = &plan.maps()[unit.map];
+        let strips = m.def().hot_spots().len();
+        let per_strip = result.cells.len() / strips;
+        let mut growth_map = Vec::new();
+        for (j, k) in m.unit_speeds(unit.index).enumerate() {
+            let at: Vec<&judder_results::Cell> =
+                (0..strips).map(|strip| &result.cells[strip * per_strip + j]).collect();
+            append_growth_map_row(&mut growth_map, m.def().speeds().at(k), &at);
+        }
+        let root_rows = if parquet { crate::store::unit_root_rows(plan, unit, &result) } else { Vec::new() };
+        Self { unit, result, rows, row_count, root_rows, growth_map }
+    }
+}
+
+/// Loads `batch` on the current pool, in order: each unit's `taken` entry
+/// where it has one, else its valid checkpoint and rows block from `store`
+/// ([`LoadedUnit::computed`] from there); the first unit (in order) without
+/// a valid checkpoint is an error.
 fn load_units(
     plan: &Plan,
     store: &Store,
     batch: &[UnitId],
+    taken: Vec<Option<LoadedUnit>>,
     parquet: bool,
 ) -> Result<Vec<LoadedUnit>, SweepError> {
     use rayon::prelude::*;
     let loaded: Vec<Result<LoadedUnit, SweepError>> = batch
         .par_iter()
+        .zip(taken)
         .with_max_len(1)
-        .map(|&unit| {
-            let m = &plan.maps()[unit.map];
-            let global = m.first_unit() + unit.index;
+        .map(|(&unit, taken)| {
+            if let Some(loaded) = taken {
+                return Ok(loaded);
+            }
+            let global = plan.maps()[unit.map].first_unit() + unit.index;
             let (checkpoint, rows) = store
                 .load_with_rows(plan, unit)?
                 .ok_or_else(|| SweepError::MissingUnit { dir: store.unit_dir(global), unit: global })?;
-            let strips = m.def().hot_spots().len();
-            let cells = &checkpoint.unit.cells;
-            let per_strip = cells.len() / strips;
-            let mut growth_map = Vec::new();
-            for (j, k) in m.unit_speeds(unit.index).enumerate() {
-                let at: Vec<&judder_results::Cell> =
-                    (0..strips).map(|strip| &cells[strip * per_strip + j]).collect();
-                append_growth_map_row(&mut growth_map, m.def().speeds().at(k), &at);
-            }
-            let root_rows =
-                if parquet { crate::store::unit_root_rows(plan, unit, &checkpoint.unit) } else { Vec::new() };
-            Ok(LoadedUnit { unit, checkpoint, rows, root_rows, growth_map })
+            Ok(LoadedUnit::computed(plan, unit, checkpoint.unit, rows, checkpoint.rows, parquet))
         })
         .collect();
     loaded.into_iter().collect()

@@ -2,12 +2,15 @@
 //! into units, with a fingerprint of everything that changes the bytes of
 //! the results.
 
+use std::sync::Arc;
+
 use judder_det::RootOptions;
 use judder_io::ParamsDocument;
 use sha2::{Digest, Sha256};
 
 use crate::SweepDefinition;
 use crate::bands::{EDGE_TOLERANCE_HZ, PEAK_TOLERANCE_HZ};
+use crate::compute::ThermalRuns;
 
 /// Consecutive speeds per unit. Part of the result's identity (and of the
 /// fingerprint): the first speed of each unit is solved without
@@ -21,6 +24,19 @@ pub struct MapPlan {
     fingerprint: String,
     units: usize,
     first_unit: usize,
+    /// Shared by clones: they are the same map.
+    thermal_runs: SharedThermalRuns,
+}
+
+/// [`ThermalRuns`] behind an `Arc`; a cache, so it plays no part in a
+/// map's equality.
+#[derive(Debug, Clone, Default)]
+struct SharedThermalRuns(Arc<ThermalRuns>);
+
+impl PartialEq for SharedThermalRuns {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 impl MapPlan {
@@ -45,6 +61,12 @@ impl MapPlan {
     /// Global index of this map's first unit.
     pub fn first_unit(&self) -> usize {
         self.first_unit
+    }
+
+    /// The thermal model's runs at this map's speeds, shared by its units
+    /// in this process (thermal-rates sweeps; empty otherwise).
+    pub fn thermal_runs(&self) -> &ThermalRuns {
+        &self.thermal_runs.0
     }
 
     /// Speed indices of this map's unit `index` (local to the map).
@@ -84,7 +106,13 @@ impl Plan {
             .into_iter()
             .map(|def| {
                 let units = def.speeds().len().div_ceil(SPEEDS_PER_UNIT);
-                let map = MapPlan { fingerprint: fingerprint(&def), units, first_unit, def };
+                let map = MapPlan {
+                    fingerprint: fingerprint(&def),
+                    units,
+                    first_unit,
+                    def,
+                    thermal_runs: SharedThermalRuns::default(),
+                };
                 first_unit += units;
                 map
             })
@@ -273,9 +301,11 @@ fn fingerprint(def: &SweepDefinition) -> String {
     if matches!(def.rates(), crate::RatesSpec::Thermal { .. }) {
         canonical["rates_interpolation"] = serde_json::json!({
             "node_spacing": crate::compute::RATE_NODE_SPACING,
+            "intervals_of": "the map's speed grid",
             "check_tolerance": crate::compute::RATE_CHECK_TOLERANCE,
             "split_by": "revolutions and steps per revolution",
             "min_regime_speeds": crate::compute::MIN_INTERPOLATED_REGIME,
+            "bisections": crate::compute::RATE_BISECTIONS,
         });
     }
     Sha256::digest(canonical.to_string().as_bytes()).iter().map(|b| format!("{b:02x}")).collect()

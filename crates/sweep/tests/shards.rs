@@ -17,6 +17,12 @@ use judder_sweep::{
 const SWEEP: &str = r#"{"name": "shards", "speed_hz": {"from": 39.0, "to": 44.0, "step": 0.05},
     "hot_spots": {"from": 9, "to": 11}}"#;
 
+/// Thermal rates over four units (201 speeds): the rates' intervals of 63
+/// speeds cross the units' boundaries, so shards that run different units
+/// alone must still give every speed the same rates.
+const THERMAL: &str = r#"{"name": "shards-thermal", "speed_hz": {"from": 39.0, "to": 49.0, "step": 0.05},
+    "hot_spots": {"from": 10, "to": 10}, "rates": {"mode": "thermal", "braking_time_s": 3, "refine": 2}}"#;
+
 /// 2 × 2: contact stiffness × contact damping.
 const STUDY: &str = r#"{"name": "shards-study", "speed_hz": {"from": 39.0, "to": 44.0, "step": 0.05},
     "hot_spots": {"from": 9, "to": 11},
@@ -118,6 +124,17 @@ fn one_three_and_four_shards_merge_to_the_unsharded_sweep() {
         let recorded = assert_same(reference.path(), dir.path());
         assert_eq!(recorded[0].as_array().unwrap().len(), count, "summary.json records the {count} shards");
     }
+}
+
+#[test]
+fn shards_of_a_thermal_rates_sweep_merge_to_the_unsharded_sweep() {
+    let reference = tempfile::tempdir().unwrap();
+    unsharded(THERMAL, reference.path());
+    assert!(files(reference.path()).contains(&"rates.csv".to_owned()));
+    let dir = tempfile::tempdir().unwrap();
+    shards(THERMAL, dir.path(), 3);
+    merge_shards(dir.path(), 1, RootsFormat::Csv).unwrap();
+    assert_same(reference.path(), dir.path());
 }
 
 #[test]

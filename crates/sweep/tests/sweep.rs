@@ -373,3 +373,56 @@ fn exports_agree_with_bands_and_roots() {
     }
     assert_eq!(count, def.speeds().len());
 }
+
+/// A merge beside the execution takes its units in any order: offered in
+/// reverse on one thread, so that the one furthest ahead is dropped from
+/// the pending units (at most 4 per thread) and loaded from its
+/// checkpoint at the end, it writes the files the merge from checkpoints
+/// writes, byte for byte.
+#[test]
+fn a_merge_beside_the_execution_writes_what_the_merge_from_checkpoints_writes() {
+    use judder_sweep::merge::{LoadedUnit, MergeBeside, PENDING_PER_THREAD, RunContext, merge_map};
+    let def = sweep(
+        r#"{"name": "beside", "speed_hz": {"from": 40.0, "to": 43.2, "step": 0.01}, "hot_spots": {"from": 9, "to": 10}}"#,
+    );
+    let plan = Plan::single(def);
+    assert_eq!(plan.unit_count(), PENDING_PER_THREAD + 2, "one unit more than can wait, and the first");
+    let checkpoints = tempfile::tempdir().unwrap();
+    let store = Store::in_dir(checkpoints.path());
+    store.prepare(false, false).unwrap();
+    let units: Vec<(UnitId, judder_results::UnitResult)> =
+        plan.all_units().map(|unit| (unit, compute_unit(&plan.maps()[0], unit).unwrap())).collect();
+    for (unit, result) in &units {
+        let (rows, count) = unit_rows(&plan, *unit, result);
+        store.save(&plan, *unit, result, &rows, count).unwrap();
+    }
+    let run = RunContext {
+        started: std::time::Instant::now(),
+        grid_s: 0.0,
+        threads: 1,
+        resumed_units: 0,
+        shards: None,
+        roots: judder_sweep::RootsFormat::Csv,
+    };
+    let from_checkpoints = tempfile::tempdir().unwrap();
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    pool.install(|| merge_map(&plan, 0, &store, from_checkpoints.path(), run.clone())).unwrap();
+    let beside = tempfile::tempdir().unwrap();
+    pool.install(|| {
+        let merge = MergeBeside::new(&plan, 0, beside.path(), run.roots);
+        for (unit, result) in units.into_iter().rev() {
+            let (rows, count) = unit_rows(&plan, unit, &result);
+            merge.offer(LoadedUnit::computed(&plan, unit, result, rows, count, false)).unwrap();
+            assert_eq!(
+                std::fs::read_dir(beside.path()).unwrap().count(),
+                if unit.index == 0 { 2 } else { 0 },
+                "the temporary roots.csv and growth_map.csv appear with the first unit merged"
+            );
+        }
+        merge.finish(&store, run.clone(), &[]).unwrap();
+    });
+    for name in ["roots.csv", "growth_map.csv", "bands.json", "peaks.csv", "critical_speeds.csv"] {
+        assert!(read(from_checkpoints.path(), name) == read(beside.path(), name), "{name}");
+    }
+    assert_eq!(stable_summary(from_checkpoints.path()), stable_summary(beside.path()));
+}
