@@ -11,7 +11,7 @@
 
 mod common;
 
-use common::{judder, ok, read, write};
+use common::{checkpoints, judder, ok, read, write};
 
 use std::os::unix::fs::MetadataExt;
 use std::os::unix::process::ExitStatusExt;
@@ -147,21 +147,6 @@ fn dead_pid() -> u32 {
 }
 
 // ---------------------------------------------------------------- directories
-
-/// Finished checkpoints in `dir/.partial` (not their temporary files).
-fn checkpoints(dir: &Path) -> usize {
-    std::fs::read_dir(dir.join(".partial"))
-        .map(|entries| {
-            entries
-                .filter_map(Result::ok)
-                .filter(|e| {
-                    let name = e.file_name().to_string_lossy().into_owned();
-                    name.starts_with("unit-") && name.ends_with(".ckpt")
-                })
-                .count()
-        })
-        .unwrap_or(0)
-}
 
 /// The files in `dir/.partial`.
 fn store_files(dir: &Path) -> Vec<String> {

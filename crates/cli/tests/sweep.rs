@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{judder, read, write};
+use common::{checkpoints, judder, read, write};
 
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -85,17 +85,7 @@ fn a_killed_sweep_resumes_to_the_same_files() {
     let partial = out.join(".partial");
     let started = Instant::now();
     loop {
-        // Finished checkpoints only, not the temporary files being written.
-        let done = std::fs::read_dir(&partial)
-            .map(|d| {
-                d.filter_map(Result::ok)
-                    .filter(|e| {
-                        let name = e.file_name().to_string_lossy().into_owned();
-                        name.starts_with("unit-") && name.ends_with(".ckpt")
-                    })
-                    .count()
-            })
-            .unwrap_or(0);
+        let done = checkpoints(&out);
         if done >= 3 || started.elapsed() > Duration::from_secs(60) {
             break;
         }

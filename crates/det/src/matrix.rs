@@ -38,7 +38,7 @@ fn compute_rotations(half: f64) -> [Complex64; SEGMENT_ABSCISSAE.len()] {
 /// the dyadic lengths of a strip's bisected edges, else computed; the same
 /// values either way.
 fn rotations(half: f64) -> [Complex64; SEGMENT_ABSCISSAE.len()] {
-    match (0..DYADIC_HALVES).find(|&d| half == dyadic_half(d)) {
+    match dyadic_depth(half) {
         Some(d) => DYADIC_ROTATIONS[d],
         None => compute_rotations(half),
     }
@@ -58,7 +58,13 @@ static DYADIC_GROWTHS: LazyLock<[[(f64, f64); SEGMENT_ABSCISSAE.len()]; DYADIC_H
 /// [`DYADIC_GROWTHS`] for half-length `half` ≥ 0 (dimensionless, in Re s),
 /// None when it is not dyadic.
 fn growths(half: f64) -> Option<&'static [(f64, f64); SEGMENT_ABSCISSAE.len()]> {
-    (0..DYADIC_HALVES).find(|&d| half == dyadic_half(d)).map(|d| &DYADIC_GROWTHS[d])
+    dyadic_depth(half).map(|d| &DYADIC_GROWTHS[d])
+}
+
+/// The depth d < [`DYADIC_HALVES`] with `half` = 0.5·2^−d exactly, if any:
+/// the half-length of a segment of a strip's edge bisected d times.
+fn dyadic_depth(half: f64) -> Option<usize> {
+    (0..DYADIC_HALVES).find(|&d| half == dyadic_half(d))
 }
 
 /// |ln| of the delay factor's magnitude at a horizontal segment's midpoint

@@ -50,3 +50,18 @@ pub fn write(dir: &Path, name: &str, text: &str) -> String {
 pub fn read(dir: &Path, name: &str) -> String {
     std::fs::read_to_string(dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
 }
+
+/// Finished checkpoints in `dir/.partial` (not their temporary files).
+pub fn checkpoints(dir: &Path) -> usize {
+    std::fs::read_dir(dir.join(".partial"))
+        .map(|entries| {
+            entries
+                .filter_map(Result::ok)
+                .filter(|e| {
+                    let name = e.file_name().to_string_lossy().into_owned();
+                    name.starts_with("unit-") && name.ends_with(".ckpt")
+                })
+                .count()
+        })
+        .unwrap_or(0)
+}
