@@ -134,18 +134,18 @@ pub fn execute_with(
             let failed = outcome.is_err();
             *slots[k].lock().unwrap_or_else(std::sync::PoisonError::into_inner) = Some(outcome);
             if failed {
-                // The first error (in the selection's order) is returned;
-                // no further unit starts.
+                // No further unit starts.
                 next.store(selection.len(), Ordering::Relaxed);
                 return;
             }
         }
     });
+    // The first error in the selection's order, else every unit finished
+    // (all of them unless the run was cancelled).
     let mut digests = Vec::with_capacity(selection.len());
     for slot in slots {
-        match slot.into_inner().unwrap_or_else(std::sync::PoisonError::into_inner) {
-            Some(outcome) => digests.push(outcome?),
-            None => break,
+        if let Some(outcome) = slot.into_inner().unwrap_or_else(std::sync::PoisonError::into_inner) {
+            digests.push(outcome?);
         }
     }
     let finished = digests.len();

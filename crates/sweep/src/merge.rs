@@ -162,6 +162,9 @@ impl<'a> MapMerger<'a> {
 
     /// Writes the next unit's rows into the streamed files and its cells
     /// into the band analysis.
+    ///
+    /// # Panics
+    /// When `loaded` is not the next unit ([`Self::next_unit`]).
     pub fn consume(&mut self, loaded: LoadedUnit) -> Result<(), SweepError> {
         let LoadedUnit { unit, result, rows, row_count, root_rows, growth_map } = loaded;
         assert_eq!(Some(unit), self.next_unit(), "units are merged in order");
@@ -226,22 +229,17 @@ impl<'a> MapMerger<'a> {
             (self.next..plan.maps()[map].units()).map(|index| UnitId { map, index }).collect();
         let batches: Vec<&[UnitId]> =
             units.chunks(LOAD_BATCH_PER_THREAD * rayon::current_num_threads()).collect();
-        let load = |batch: &[UnitId], pending: &mut BTreeMap<usize, LoadedUnit>| {
-            let taken: Vec<Option<LoadedUnit>> =
-                batch.iter().map(|unit| pending.remove(&unit.index)).collect();
-            load_units(plan, store, batch, taken, parquet)
+        // Each batch's units that wait in `pending`, by position.
+        let mut take = |batch: &[UnitId]| -> Vec<Option<LoadedUnit>> {
+            batch.iter().map(|unit| pending.remove(&unit.index)).collect()
         };
         let mut next = match batches.first() {
-            Some(batch) => load(batch, &mut pending)?,
+            Some(batch) => load_units(plan, store, batch, take(batch), parquet)?,
             None => Vec::new(),
         };
         for k in 0..batches.len() {
             let current = std::mem::take(&mut next);
-            let after = batches.get(k + 1).map(|batch| {
-                let taken: Vec<Option<LoadedUnit>> =
-                    batch.iter().map(|unit| pending.remove(&unit.index)).collect();
-                (*batch, taken)
-            });
+            let after = batches.get(k + 1).map(|&batch| (batch, take(batch)));
             let (written, loaded) = rayon::join(
                 || current.into_iter().try_for_each(|unit| self.consume(unit)),
                 || {
@@ -258,7 +256,9 @@ impl<'a> MapMerger<'a> {
 
     /// Refines the bands and commits every file of the map into `out`
     /// (plus `extra`, name and bytes), summary.json and the manifest last.
-    /// Every unit must have been consumed.
+    ///
+    /// # Panics
+    /// When a unit was not consumed.
     pub fn finish(
         mut self,
         out: &Path,
