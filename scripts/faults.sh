@@ -185,7 +185,9 @@ expect_old_untouched "sweep into a full disk"
 pass "exit 1, one line ($message), nothing left but the lock file"
 
 # Space for part of the checkpoints, then for a bit more each time: every
-# run fails while computing, until one fails in the final write phase.
+# run fails while computing (writing a checkpoint, or the roots merged
+# beside the grid), until one fails in the final write phase.
+units=13
 phases=()
 for attempt in $(seq 1 12); do
     leave_free $((1024 * 1024))
@@ -202,14 +204,18 @@ for attempt in $(seq 1 12); do
     run bands "$new"
     [[ $rc == 2 && $stderr == *"$new/"* && $stderr != *panicked* ]] || fail "$context: judder bands read it: exit $rc: $stderr"
     expect_old_untouched "$context"
-    if [[ $message == *"/.partial/"* ]]; then
-        phases+=(checkpoints)
+    # The grid's phase ends when every unit has its checkpoint; until then
+    # a run fails writing a checkpoint or the files merged beside the grid.
+    checkpoints=$( (find "$new/.partial" -name 'unit-*.ckpt' 2>/dev/null || true) | wc -l)
+    if (( checkpoints < units )); then
+        phases+=(grid)
     else
+        [[ $message != *"/.partial/"* ]] || fail "$context: a checkpoint failed with every checkpoint there: $message"
         phases+=(merge)
         break
     fi
 done
-[[ ${phases[*]} == *checkpoints* ]] || fail "no run failed while writing checkpoints: ${phases[*]}"
+[[ ${phases[*]} == *grid* ]] || fail "no run failed while computing the units: ${phases[*]}"
 [[ ${phases[-1]} == merge ]] || fail "no run failed in the final write phase: ${phases[*]}"
 pass "runs failed at: ${phases[*]}; each exit 1, one line, no temporary file, no partial result file, bands refuses"
 
@@ -217,7 +223,7 @@ echo "== free the space: --resume"
 rm -f "$disk/filler"
 run sweep "$sweep" --out "$new" --quiet --resume --json
 [[ $rc == 0 ]] || fail "sweep --resume after freeing space: exit $rc: $stderr"
-grep -q '"resumed_units": 13' "$work/stdout" || fail "the resumed sweep did not take its 13 checkpoints: $(grep resumed_units "$work/stdout")"
+grep -q "\"resumed_units\": $units" "$work/stdout" || fail "the resumed sweep did not take its $units checkpoints: $(grep resumed_units "$work/stdout")"
 expect_same_files "$new" "$work/ref" sweep all "resumed sweep"
 cmp -s <(recorded "$new" sweep) <(recorded "$work/ref" sweep) || fail "the resumed sweep recorded other files"
 run bands "$new"
