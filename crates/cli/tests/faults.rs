@@ -53,19 +53,32 @@ fn spawn(args: &[&str]) -> Child {
         .unwrap()
 }
 
-/// Runs `judder args`, which must succeed writing into `dir`, and returns
-/// how long it ran on after roots.csv appeared there: its last steps (the
-/// other renames, the manifest, removing the checkpoints). Zero when the run
-/// ended within one poll of the rename.
-fn run_time_after_roots(args: &[&str], dir: &Path) -> Duration {
+/// How long a run took to its first checkpoint, and how long it ran on
+/// after roots.csv appeared: its last steps (the other renames, the
+/// manifest, removing the checkpoints; zero when it ended within one poll
+/// of the rename).
+struct RunTimes {
+    first_checkpoint: Duration,
+    after_roots: Duration,
+}
+
+/// Runs `judder args`, which must succeed writing into `dir` (fresh), and
+/// returns its [`RunTimes`].
+fn run_times(args: &[&str], dir: &Path) -> RunTimes {
     let started = Instant::now();
     let mut child = spawn(args);
+    let mut first_checkpoint: Option<Duration> = None;
     let mut renamed_at: Option<Instant> = None;
     loop {
         if let Some(status) = child.try_wait().unwrap() {
             let stderr = child.wait_with_output().unwrap().stderr;
             assert!(status.success(), "{args:?}: {}", String::from_utf8_lossy(&stderr));
-            return renamed_at.map_or(Duration::ZERO, |t| t.elapsed());
+            let after_roots = renamed_at.map_or(Duration::ZERO, |t| t.elapsed());
+            let first_checkpoint = first_checkpoint.unwrap_or(started.elapsed());
+            return RunTimes { first_checkpoint, after_roots };
+        }
+        if first_checkpoint.is_none() && checkpoints(dir) > 0 {
+            first_checkpoint = Some(started.elapsed());
         }
         if renamed_at.is_none() && dir.join("roots.csv").exists() {
             renamed_at = Some(Instant::now());
@@ -435,9 +448,10 @@ enum Landed {
 
 /// The kill-and-resume loop: 24 runs, each fresh, resumed or restarted,
 /// stopped by SIGKILL or SIGINT (alternating) at a point drawn from a
-/// fixed-seed generator, in turn: early (0–40 ms), after a random number of
-/// new checkpoints, in the merge after the grid, after roots.csv's rename
-/// (band analysis, the other files, the manifest). Half-way the run is
+/// fixed-seed generator, in turn: early (before the reference run's first
+/// checkpoint), after a random number of new checkpoints, in the merge
+/// after the grid, after roots.csv's rename (band analysis, the other
+/// files, the manifest). Half-way the run is
 /// finished, so that the second half stops fresh runs over a finished
 /// directory. After every stop: `bands` exits 0 exactly when the manifest
 /// records a finished sweep, and then every recorded file is the
@@ -451,8 +465,7 @@ fn kill_and_resume_loop_ends_with_the_reference_bytes() {
     let tmp = tempfile::tempdir().unwrap();
     let sweep = write(tmp.path(), "loop.json", LOOP);
     let reference_dir = tmp.path().join("reference");
-    let after_roots =
-        run_time_after_roots(&["sweep", &sweep, "--out", s(&reference_dir), "--quiet"], &reference_dir);
+    let times = run_times(&["sweep", &sweep, "--out", s(&reference_dir), "--quiet"], &reference_dir);
     let reference = Finished::read(&reference_dir);
     let summary: serde_json::Value = serde_json::from_str(&read(&reference_dir, "summary.json")).unwrap();
     let write_s = common::number(&summary, "/run/write_s");
@@ -490,14 +503,16 @@ fn kill_and_resume_loop_ends_with_the_reference_bytes() {
         let remaining = LOOP_UNITS - before;
         let restart = i % 4 == 1 && remaining < 2;
         let target = match i % 4 {
-            0 => Target::After(Duration::from_millis(rng.below(40) as u64)),
+            // Before the first checkpoint (a resumed run loads its
+            // checkpoints first, so it is later still).
+            0 => Target::After(times.first_checkpoint.mul_f64(0.8 * rng.unit())),
             1 if restart => Target::Units { more: 1 + rng.below(LOOP_UNITS - 1), restart },
             1 => Target::Units { more: 1 + rng.below(remaining - 1), restart },
             2 => Target::Merging {
                 units: LOOP_UNITS,
                 after: Duration::from_secs_f64(rng.unit() * 0.5 * (write_s - bands_s)),
             },
-            _ => Target::AfterRoots(after_roots.mul_f64(0.5 * rng.unit())),
+            _ => Target::AfterRoots(times.after_roots.mul_f64(0.5 * rng.unit())),
         };
         let mode = match (restart, resume) {
             (true, _) => Some("--restart"),

@@ -30,6 +30,10 @@ use num_complex::Complex64;
 
 use crate::contour::SEGMENT_NODES;
 
+/// The instruction set pulp dispatches to, detected once: a single
+/// evaluation is short enough for the detection to show.
+static ARCH: std::sync::LazyLock<pulp::Arch> = std::sync::LazyLock::new(pulp::Arch::new);
+
 /// Coefficients of a real polynomial of degree ≤ 6, lowest power first.
 type Sextic = [f64; 7];
 
@@ -234,7 +238,7 @@ impl DetPolynomials {
     /// the bits are the same on every machine and those of the segment
     /// kernel.
     pub(crate) fn at(&self, s: Complex64, e: Complex64, u: f64) -> (Complex64, Complex64) {
-        pulp::Arch::new().dispatch(PointKernel { polynomials: self, s, e, u })
+        ARCH.dispatch(PointKernel { polynomials: self, s, e, u })
     }
 
     /// [`Self::at`] with the polynomials summed in `simd`'s vectors.

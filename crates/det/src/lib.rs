@@ -25,6 +25,7 @@ mod roots;
 mod sensitivity;
 #[cfg(test)]
 mod test_functions;
+mod turns;
 
 pub use branch::{ComplexMode, Phasor};
 pub use contour::ContourFailure;

@@ -10,6 +10,7 @@ use crate::DetError;
 use crate::closed_form::{DetPolynomials, SegmentPoints};
 use crate::contour::{SEGMENT_ABSCISSAE, SEGMENT_NODES, segment_nodes};
 use crate::lu::{self, Dense};
+use crate::turns::sin_cos_turns;
 
 /// f'/f, infinite (not NaN) at an exact zero of f.
 fn log_ratio(df: Complex64, f: Complex64) -> Complex64 {
@@ -28,7 +29,7 @@ static DYADIC_ROTATIONS: LazyLock<[[Complex64; SEGMENT_ABSCISSAE.len()]; DYADIC_
 
 fn compute_rotations(half: f64) -> [Complex64; SEGMENT_ABSCISSAE.len()] {
     SEGMENT_ABSCISSAE.map(|x| {
-        let (sin, cos) = (TAU * half * x).sin_cos();
+        let (sin, cos) = sin_cos_turns(half * x);
         Complex64::new(cos, sin)
     })
 }
@@ -202,7 +203,8 @@ impl CharacteristicMatrix {
     /// scale.
     fn scaled_delay(&self, s: Complex64) -> (Complex64, DelayScale) {
         let scale = self.delay_scale(s.re);
-        (Complex64::from_polar(scale.magnitude, -TAU * s.im), scale)
+        let (sin, cos) = sin_cos_turns(-s.im);
+        (Complex64::new(scale.magnitude * cos, scale.magnitude * sin), scale)
     }
 
     /// Fills Ã = A C⁻¹ and dÃ/ds = (dA/ds) C⁻¹ with C = diag(1, 1, 1, c, c);
@@ -355,7 +357,7 @@ impl CharacteristicMatrix {
                 points.set_delay(2 + 2 * j, centre * turn.conj(), u);
             }
         } else if half.im == 0.0 {
-            let (sin, cos) = (-TAU * mid.im).sin_cos();
+            let (sin, cos) = sin_cos_turns(-mid.im);
             let ln_mid = self.ln_beta - TAU * mid.re;
             if let Some(growths) = growths(half.re.abs()).filter(|_| ln_mid.abs() < FACTORED_LN_LIMIT) {
                 // ln of the magnitude at node z is ln_mid − 2π(z − mid): the
@@ -565,7 +567,9 @@ impl CharacteristicMatrix {
         let p = s * self.omega;
         let Stiffnesses { inner, outer } = self.stiffnesses(p);
         let av = self.rates.alpha * self.params.v;
-        let e = Complex64::from_polar(self.rates.beta * (-TAU * s.re).exp(), -TAU * s.im);
+        let magnitude = self.rates.beta * (-TAU * s.re).exp();
+        let (sin, cos) = sin_cos_turns(-s.im);
+        let e = Complex64::new(magnitude * cos, magnitude * sin);
         (1.0 - e * (inner * av + 1.0), 1.0 - e * (outer * av + 1.0))
     }
 

@@ -317,7 +317,7 @@ impl<F: LogDerivative + ?Sized> Solver<'_, F> {
         let inside = hints.iter().copied().filter(|&h| ints.contour.contains(h));
         self.polish(ints, inside, &allowed, &mut found);
         if found.len() < ints.count {
-            let Some(seeds) = moment_seeds(ints) else { return Err(found) };
+            let Some(seeds) = moment_seeds(ints, &found) else { return Err(found) };
             self.polish(ints, seeds, &allowed, &mut found);
         }
         if found.len() == ints.count && power_sums_match(ints, &found, self.options.power_sum_tolerance) {
@@ -380,10 +380,26 @@ impl<F: LogDerivative + ?Sized> Solver<'_, F> {
     }
 }
 
-/// Seeds from the moments: the zeros of Π(ζ − ζ_j), whose coefficients follow
-/// from the power sums by Newton's identities, mapped back to z.
-fn moment_seeds(ints: &ContourIntegrals) -> Option<Vec<Complex64>> {
-    let k = ints.count;
+/// Seeds for the roots inside the contour not yet `found` (roots inside it,
+/// at most `ints.count`): the zeros of Π(ζ − ζ_j) over those roots, mapped
+/// back to z. Their power sums are the moments less those of the roots
+/// found, and the polynomial's coefficients follow from them by Newton's
+/// identities: with the two thermal roots found from their hints, the
+/// third root of a strip is the first moment less the two, with no
+/// polynomial solved.
+fn moment_seeds(ints: &ContourIntegrals, found: &[Complex64]) -> Option<Vec<Complex64>> {
+    let k = ints.count.checked_sub(found.len())?;
+    // Power sums of the roots left, p_1..p_k.
+    let mut sums = [Complex64::default(); MAX_MOMENT + 1];
+    sums[1..=k].copy_from_slice(&ints.moments[1..=k]);
+    for &root in found {
+        let zeta = ints.normalise(root);
+        let mut power = zeta;
+        for sum in &mut sums[1..=k] {
+            *sum -= power;
+            power *= zeta;
+        }
+    }
     // e_0 = 1, j e_j = Σ_{i=1..j} (−1)^{i−1} e_{j−i} p_i.
     let mut e = [Complex64::default(); MAX_MOMENT + 1];
     e[0] = Complex64::new(1.0, 0.0);
@@ -391,7 +407,7 @@ fn moment_seeds(ints: &ContourIntegrals) -> Option<Vec<Complex64>> {
         let mut sum = Complex64::default();
         for i in 1..=j {
             let sign = if i % 2 == 1 { 1.0 } else { -1.0 };
-            sum += e[j - i] * ints.moments[i] * sign;
+            sum += e[j - i] * sums[i] * sign;
         }
         e[j] = sum / j as f64;
     }
@@ -423,19 +439,24 @@ fn polynomial_roots(c: &[Complex64]) -> Option<Vec<Complex64>> {
             }
             Some(vec![q, c0 / q])
         }
-        _ => {
-            let companion = faer::Mat::<Complex64>::from_fn(k, k, |i, j| {
-                if i == 0 {
-                    -c[k - 1 - j]
-                } else if i == j + 1 {
-                    Complex64::new(1.0, 0.0)
-                } else {
-                    Complex64::default()
-                }
-            });
-            companion.eigenvalues().ok()
-        }
+        _ => companion_eigenvalues(c),
     }
+}
+
+/// Zeros of the monic polynomial Σ c_i ζ^i (c[k] = 1) as the eigenvalues of
+/// its companion matrix (faer).
+fn companion_eigenvalues(c: &[Complex64]) -> Option<Vec<Complex64>> {
+    let k = c.len() - 1;
+    let companion = faer::Mat::<Complex64>::from_fn(k, k, |i, j| {
+        if i == 0 {
+            -c[k - 1 - j]
+        } else if i == j + 1 {
+            Complex64::new(1.0, 0.0)
+        } else {
+            Complex64::default()
+        }
+    });
+    companion.eigenvalues().ok()
 }
 
 /// Whether the power sums of `roots` (as many as `ints.count`, at most
@@ -521,24 +542,50 @@ mod tests {
         assert!(set.roots.iter().all(|z| z.im < 0.5));
     }
 
+    /// Coefficients of Π(ζ − r), lowest power first.
+    fn monic(roots: &[Complex64]) -> Vec<Complex64> {
+        let mut coeffs = vec![c(1.0, 0.0)];
+        for r in roots {
+            let mut next = vec![Complex64::default(); coeffs.len() + 1];
+            for (i, a) in coeffs.iter().enumerate() {
+                next[i + 1] += a;
+                next[i] -= a * r;
+            }
+            coeffs = next;
+        }
+        coeffs
+    }
+
     #[test]
     fn quadratic_and_companion_roots_agree() {
         for k in 1..=6 {
             let roots: Vec<Complex64> = (0..k).map(|j| c(0.1 * j as f64, -0.05 * j as f64 + 0.01)).collect();
-            // Expand Π(ζ − r).
-            let mut coeffs = vec![c(1.0, 0.0)];
-            for r in &roots {
-                let mut next = vec![Complex64::default(); coeffs.len() + 1];
-                for (i, a) in coeffs.iter().enumerate() {
-                    next[i + 1] += a;
-                    next[i] -= a * r;
-                }
-                coeffs = next;
-            }
-            let got = polynomial_roots(&coeffs).unwrap();
+            let got = polynomial_roots(&monic(&roots)).unwrap();
             for r in &roots {
                 assert!(got.iter().any(|z| (z - r).norm() < 1e-8), "degree {k}: {r} in {got:?}");
             }
         }
+    }
+
+    /// With roots already found, the seeds are the zeros of the roots
+    /// left: the first moment less the two found gives the third root.
+    #[test]
+    fn moment_seeds_skip_the_roots_found() {
+        let roots = vec![c(0.1, 0.2), c(-0.3, -0.1), c(0.35, -0.4), c(2.0, 0.0)];
+        let region = Region::new(-0.5, 0.5, -0.5, 0.5).unwrap();
+        let mut evaluations = 0;
+        let ints =
+            contour::integrate(&Poly(roots.clone()), &region, &ContourOptions::default(), &mut evaluations)
+                .unwrap();
+        assert_eq!(ints.count, 3);
+        let near = |seeds: &[Complex64], r: Complex64| seeds.iter().any(|z| (z - r).norm() < 1e-9);
+        let all = moment_seeds(&ints, &[]).unwrap();
+        assert!(all.len() == 3 && roots[..3].iter().all(|&r| near(&all, r)), "{all:?}");
+        let last = moment_seeds(&ints, &roots[..2]).unwrap();
+        assert!(last.len() == 1 && near(&last, roots[2]), "{last:?}");
+        let two = moment_seeds(&ints, &roots[1..2]).unwrap();
+        assert!(two.len() == 2 && near(&two, roots[0]) && near(&two, roots[2]), "{two:?}");
+        assert_eq!(moment_seeds(&ints, &roots[..3]), Some(Vec::new()));
+        assert_eq!(moment_seeds(&ints, &roots), None);
     }
 }
