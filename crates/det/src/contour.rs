@@ -395,23 +395,27 @@ struct SegmentSamples {
 }
 
 impl SegmentSamples {
-    /// The same samples for the segment traversed b → a. The node at x
-    /// takes the negated value of the node at −x, so Fₙ becomes
-    /// −(−1)ⁿ·Fₙ, exactly.
-    fn reversed(&self) -> Self {
-        let mut values = [Complex64::default(); NODES];
-        values[0] = -self.values[0];
+    /// The segment (start, end, depth) before [`sample_segment`] fills it.
+    fn unsampled((a, b, depth): Segment) -> Self {
+        Self { a, b, depth, values: [Complex64::default(); NODES], sums: [Complex64::default(); RULE_SUMS] }
+    }
+
+    /// Turns these into the samples of the segment traversed b → a, in
+    /// place. The node at x takes the negated value of the node at −x, so
+    /// Fₙ becomes −(−1)ⁿ·Fₙ, exactly.
+    fn reverse(&mut self) {
+        std::mem::swap(&mut self.a, &mut self.b);
+        self.values[0] = -self.values[0];
         for j in 0..(NODES - 1) / 2 {
-            values[1 + 2 * j] = -self.values[2 + 2 * j];
-            values[2 + 2 * j] = -self.values[1 + 2 * j];
+            let (left, right) = (self.values[1 + 2 * j], self.values[2 + 2 * j]);
+            self.values[1 + 2 * j] = -right;
+            self.values[2 + 2 * j] = -left;
         }
-        let mut sums = self.sums;
-        for (k, sum) in sums.iter_mut().enumerate() {
+        for (k, sum) in self.sums.iter_mut().enumerate() {
             if (k % ERROR_MOMENTS).is_multiple_of(2) {
                 *sum = -*sum;
             }
         }
-        Self { a: self.b, b: self.a, depth: self.depth, values, sums }
     }
 
     /// The node points, in the order of `values`.
@@ -517,17 +521,20 @@ pub struct EdgeLayout {
 const COARSEN_AFTER: u32 = 2;
 
 impl EdgeLayout {
-    /// The segments (start, end, depth) of this division of a → b, in
-    /// order, with the end points of the same bisections the adaptive
-    /// quadrature makes; the whole edge when the layout is empty or does
-    /// not describe a division.
-    fn segments(&self, a: Complex64, b: Complex64) -> Vec<(Complex64, Complex64, u32)> {
-        let whole = || vec![(a, b, 0)];
+    /// Writes over `segments` the segments (start, end, depth) of this
+    /// division of a → b, in order, with the end points of the same
+    /// bisections the adaptive quadrature makes; the whole edge when the
+    /// layout is empty or does not describe a division.
+    fn segments(&self, a: Complex64, b: Complex64, segments: &mut Vec<Segment>) {
+        segments.clear();
+        let whole = |segments: &mut Vec<Segment>| {
+            segments.clear();
+            segments.push((a, b, 0));
+        };
         if self.depths.len() <= 1 {
             // The whole edge (most edges), or no layout.
-            return whole();
+            return whole(segments);
         }
-        let mut segments = Vec::with_capacity(self.depths.len());
         let mut leaves = self.depths.iter().peekable();
         // Depth-first, first half first: leaves come out in order. The
         // stack holds at most one more entry than the depth reached; a
@@ -550,10 +557,12 @@ impl EdgeLayout {
                     stack[len + 1] = (sa, mid, depth + 1);
                     len += 2;
                 }
-                _ => return whole(),
+                _ => return whole(segments),
             }
         }
-        if leaves.next().is_some() || segments.is_empty() { whole() } else { segments }
+        if leaves.next().is_some() || segments.is_empty() {
+            whole(segments);
+        }
     }
 }
 
@@ -586,15 +595,12 @@ impl EdgeQuadrature {
         };
     }
 
-    /// The same quadrature for the edge traversed end → start.
-    fn reversed(&self) -> Self {
-        Self {
-            start: self.end,
-            end: self.start,
-            segments: self.segments.iter().rev().map(SegmentSamples::reversed).collect(),
-            bisected: self.bisected,
-            clean: self.clean,
-        }
+    /// Turns this into the quadrature of the edge traversed end → start, in
+    /// place.
+    fn reverse(&mut self) {
+        std::mem::swap(&mut self.start, &mut self.end);
+        self.segments.reverse();
+        self.segments.iter_mut().for_each(SegmentSamples::reverse);
     }
 }
 
@@ -640,12 +646,13 @@ fn coarsen(depths: &mut Vec<u32>) {
 }
 
 /// What the quadrature of a rectangle can take from earlier ones.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Default)]
 pub struct ContourReuse<'a> {
-    /// Quadratures of edges this contour shares with a neighbour, which
-    /// traversed them the other way (the neighbouring strip's top edge is
-    /// this strip's bottom edge).
-    pub shared: &'a [EdgeQuadrature],
+    /// The quadrature of an edge this contour shares with a neighbour,
+    /// which traversed it the other way (the neighbouring strip's top edge
+    /// is this strip's bottom edge). Taken over, not copied, when it is
+    /// reused.
+    pub shared: Option<EdgeQuadrature>,
     /// First divisions of the four edges, in [`Edge::ALL`] order (for
     /// instance those of the same strip at the previous speed); empty for
     /// none. Every segment is still accepted only within its error budget
@@ -653,8 +660,8 @@ pub struct ContourReuse<'a> {
     pub layouts: &'a [EdgeLayout],
 }
 
-/// As [`integrate`], reusing the quadrature of any edge in `reuse.shared`
-/// that is one of this contour's edges traversed the other way, provided
+/// As [`integrate`], reusing the quadrature `reuse.shared` if it is one of
+/// this contour's edges traversed the other way, provided
 /// every reused segment meets this contour's error budget, and starting the
 /// other edges from `reuse.layouts`. Also returns the quadratures of the
 /// four edges, in [`Edge::ALL`] order.
@@ -674,12 +681,15 @@ pub fn integrate_sharing<F: LogDerivative + ?Sized>(
         let (moments, e) = seg.leading_moments(center, scale);
         (e <= options.tolerance * length(seg.b - seg.a) / perimeter).then_some((moments, e))
     };
+    let ContourReuse { mut shared, layouts } = reuse;
     let mut total = EdgeSums::default();
     let mut edges = Vec::with_capacity(4);
+    // The first division of each edge, then the quadrature's stack.
+    let mut stack = Vec::with_capacity(8);
     for (k, edge) in Edge::ALL.into_iter().enumerate() {
         let (a, b) = (corners[k], corners[(k + 1) % 4]);
-        let reused = reuse.shared.iter().find(|e| e.start == b && e.end == a).and_then(|e| {
-            let q = e.reversed();
+        let reused = shared.take_if(|e| e.start == b && e.end == a).and_then(|mut q| {
+            q.reverse();
             let mut sums = EdgeSums::default();
             for seg in &q.segments {
                 sums.add(accept(seg)?);
@@ -689,12 +699,19 @@ pub fn integrate_sharing<F: LogDerivative + ?Sized>(
         let (quadrature, sums) = match reused {
             Some(pair) => pair,
             None => {
-                let (first, clean) = reuse
-                    .layouts
-                    .get(k)
-                    .map_or_else(|| (vec![(a, b, 0)], 0), |layout| (layout.segments(a, b), layout.clean));
+                let clean = match layouts.get(k) {
+                    Some(layout) => {
+                        layout.segments(a, b, &mut stack);
+                        layout.clean
+                    }
+                    None => {
+                        stack.clear();
+                        stack.push((a, b, 0));
+                        0
+                    }
+                };
                 let (mut quadrature, sums) =
-                    integrate_edge(f, first, edge, bound, options, &accept, evaluations)?;
+                    integrate_edge(f, &mut stack, edge, bound, options, &accept, evaluations)?;
                 quadrature.clean = clean;
                 (quadrature, sums)
             }
@@ -754,38 +771,46 @@ impl EdgeSums {
     }
 }
 
-/// Adaptive quadrature of one edge, starting from the division `first`
-/// (segments (start, end, depth) in order, the whole edge a → b at depth 0
-/// without a layout): bisect until `accept` takes every segment (it meets
-/// its share of the tolerance).
+/// A segment of an edge: start, end, and the bisections of the edge that
+/// gave it (0: the whole edge).
+type Segment = (Complex64, Complex64, u32);
+
+/// Adaptive quadrature of one edge, starting from the division in `stack`
+/// (segments in order, the whole edge a → b at depth 0 without a layout;
+/// the storage is then the quadrature's stack): bisect until `accept` takes
+/// every segment (it meets its share of the tolerance).
 fn integrate_edge<F: LogDerivative + ?Sized>(
     f: &F,
-    first: Vec<(Complex64, Complex64, u32)>,
+    stack: &mut Vec<Segment>,
     edge: Edge,
     bound: f64,
     options: &ContourOptions,
     accept: &impl Fn(&SegmentSamples) -> Option<SegmentSums>,
     evaluations: &mut usize,
 ) -> Result<(EdgeQuadrature, EdgeSums), ContourFailure> {
-    let (a, b) = (first[0].0, first[first.len() - 1].1);
-    let mut segments = Vec::with_capacity(first.len());
+    let (a, b) = (stack[0].0, stack[stack.len() - 1].1);
+    let mut segments = Vec::with_capacity(stack.len());
     let mut sums = EdgeSums::default();
-    // Explicit stack of segments (start, end, depth), last pushed first out.
-    let mut stack = first;
+    // Last pushed first out.
     stack.reverse();
     let mut bisected = false;
     while let Some((sa, sb, depth)) = stack.pop() {
-        let seg = sample_segment(f, (sa, sb, depth), bound, evaluations).map_err(|(at, finite)| {
+        // Sampled in place, where it stays if accepted.
+        segments.push(SegmentSamples::unsampled((sa, sb, depth)));
+        let seg = segments.last_mut().expect("a segment was just pushed");
+        sample_segment(f, seg, bound, evaluations).map_err(|(at, finite)| {
             if finite {
                 ContourFailure::NearRoot { edge, at }
             } else {
                 ContourFailure::NonFinite { edge, at }
             }
         })?;
-        if let Some(sum) = accept(&seg) {
-            segments.push(seg);
+        if let Some(sum) = accept(seg) {
             sums.add(sum);
-        } else if depth < options.max_depth {
+            continue;
+        }
+        segments.pop();
+        if depth < options.max_depth {
             bisected = true;
             let mid = 0.5 * (sa + sb);
             // Push the second half first so segments come out in order.
@@ -798,27 +823,21 @@ fn integrate_edge<F: LogDerivative + ?Sized>(
     Ok((EdgeQuadrature { start: a, end: b, segments, bisected, clean: 0 }, sums))
 }
 
-/// f'/f at the nodes of the segment a → b (`depth` bisections into its
-/// edge), times (b − a)/(4πi). Err((point,
-/// finite)) when |f'/f| at `point` exceeds `bound` (`finite` true: a root is
-/// near) or is not finite.
+/// Fills the values of `seg` (the segment a → b): f'/f at its nodes, times
+/// (b − a)/(4πi), and their rule sums. Err((point, finite)) when |f'/f| at
+/// `point` exceeds `bound` (`finite` true: a root is near) or is not
+/// finite.
 fn sample_segment<F: LogDerivative + ?Sized>(
     f: &F,
-    (a, b, depth): (Complex64, Complex64, u32),
+    seg: &mut SegmentSamples,
     bound: f64,
     evaluations: &mut usize,
-) -> Result<SegmentSamples, (Complex64, bool)> {
+) -> Result<(), (Complex64, bool)> {
+    let (a, b) = (seg.a, seg.b);
     // dz/(2πi) = half·dx/(2πi).
     let jacobian = 0.5 * (b - a) / Complex64::new(0.0, std::f64::consts::TAU);
     let bound_squared = bound * bound;
     let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
-    let mut seg = SegmentSamples {
-        a,
-        b,
-        depth,
-        values: [Complex64::default(); NODES],
-        sums: [Complex64::default(); RULE_SUMS],
-    };
     f.segment_log_derivatives(mid, half, &mut seg.values);
     *evaluations += NODES;
     for (i, value) in seg.values.iter_mut().enumerate() {
@@ -834,7 +853,7 @@ fn sample_segment<F: LogDerivative + ?Sized>(
         *value = l * jacobian;
     }
     seg.sums = rule_sums(&seg.values);
-    Ok(seg)
+    Ok(())
 }
 
 #[cfg(test)]
@@ -902,7 +921,8 @@ mod tests {
             (Complex64::new(0.5, 0.49), Complex64::new(0.5, 0.5)),
             (Complex64::new(0.4, 0.5), Complex64::new(-0.5, 0.5)),
         ] {
-            let seg = sample_segment(&f, (a, b, 0), 1e9, &mut 0).unwrap();
+            let mut seg = SegmentSamples::unsampled((a, b, 0));
+            sample_segment(&f, &mut seg, 1e9, &mut 0).unwrap();
             let (fast, _) = seg.leading_moments(center, scale);
             let mut direct = [Complex64::default(); MAX_MOMENT + 1];
             seg.add_moments(center, scale, ERROR_MOMENTS - 1, &mut direct);
@@ -936,7 +956,11 @@ mod tests {
     #[test]
     fn layouts_rebuild_the_bisected_segments() {
         let (a, b) = (Complex64::new(0.5, -0.5), Complex64::new(0.5, 0.5));
-        let first = vec![(a, b, 0)];
+        let divide = |layout: &EdgeLayout| {
+            let mut segments = Vec::new();
+            layout.segments(a, b, &mut segments);
+            segments
+        };
         let mut n = 0;
         // A root just right of the edge forces bisections near its middle.
         let f = Poly(vec![Complex64::new(0.52, 0.1)]);
@@ -944,30 +968,45 @@ mod tests {
             let (moments, e) = seg.leading_moments(Complex64::default(), 0.5);
             (e <= 1e-9 * (seg.b - seg.a).norm()).then_some((moments, e))
         };
-        let (quadrature, _) =
-            integrate_edge(&f, first, Edge::Right, 1e6, &ContourOptions::default(), &accept, &mut n).unwrap();
+        let (quadrature, _) = integrate_edge(
+            &f,
+            &mut vec![(a, b, 0)],
+            Edge::Right,
+            1e6,
+            &ContourOptions::default(),
+            &accept,
+            &mut n,
+        )
+        .unwrap();
         assert!(quadrature.bisected && quadrature.segments.len() > 2);
         let layout = quadrature.layout();
-        let rebuilt = layout.segments(a, b);
+        let rebuilt = divide(&layout);
         let want: Vec<_> = quadrature.segments.iter().map(|s| (s.a, s.b, s.depth)).collect();
         assert_eq!(rebuilt, want);
         // Taking it again needs no bisection and evaluates only its segments.
         let mut again = 0;
-        let (second, _) =
-            integrate_edge(&f, rebuilt, Edge::Right, 1e6, &ContourOptions::default(), &accept, &mut again)
-                .unwrap();
+        let (second, _) = integrate_edge(
+            &f,
+            &mut rebuilt.clone(),
+            Edge::Right,
+            1e6,
+            &ContourOptions::default(),
+            &accept,
+            &mut again,
+        )
+        .unwrap();
         assert!(!second.bisected);
         assert_eq!(again, NODES * want.len());
         for bad in [vec![1], vec![1, 1, 1], vec![2, 1]] {
-            assert_eq!(EdgeLayout { depths: bad, clean: 0 }.segments(a, b), vec![(a, b, 0)]);
+            assert_eq!(divide(&EdgeLayout { depths: bad, clean: 0 }), vec![(a, b, 0)]);
         }
         // Divisions down to depth 14 are rebuilt; deeper ones (possible
         // only with a larger `max_depth`) fall back to the whole edge.
         let chain = |deepest: u32| EdgeLayout { depths: (1..=deepest).chain([deepest]).collect(), clean: 0 };
-        let deep = chain(14).segments(a, b);
+        let deep = divide(&chain(14));
         assert_eq!(deep.len(), 15);
         assert_eq!((deep[0].0, deep[14].1, deep[14].2), (a, b, 14));
-        assert_eq!(chain(15).segments(a, b), vec![(a, b, 0)]);
+        assert_eq!(divide(&chain(15)), vec![(a, b, 0)]);
     }
 
     /// Counts and moments from a contour started on a finer division than
@@ -981,7 +1020,7 @@ mod tests {
         let plain = integrate(&f, &region, &options, &mut plain_n).unwrap();
         let fine = EdgeLayout { depths: vec![2; 4], clean: 0 };
         let layouts = [fine.clone(), fine.clone(), fine.clone(), fine];
-        let reuse = ContourReuse { shared: &[], layouts: &layouts };
+        let reuse = ContourReuse { shared: None, layouts: &layouts };
         let (from_layout, _) = integrate_sharing(&f, &region, &options, &mut layout_n, reuse).unwrap();
         assert_eq!(plain.count, from_layout.count);
         assert_eq!(layout_n, 16 * NODES);

@@ -236,8 +236,7 @@ impl<'a> StripSolver<'a> {
         mut layouts: Vec<contour::EdgeLayout>,
     ) -> Result<LabelledStrip, DetError> {
         let region = Region::strip(hot_spots, self.sigma_range.0, self.sigma_range.1)?;
-        let shared = self.last_top.take();
-        let reuse = contour::ContourReuse { shared: shared.as_slice(), layouts: &layouts };
+        let reuse = contour::ContourReuse { shared: self.last_top.take(), layouts: &layouts };
         let (set, mut edges) = find_roots_sharing(self.matrix, &region, hints, self.options, reuse);
         layouts.resize_with(edges.len(), contour::EdgeLayout::default);
         for (layout, edge) in layouts.iter_mut().zip(&edges) {

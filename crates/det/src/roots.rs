@@ -214,8 +214,10 @@ pub fn find_roots_sharing<F: LogDerivative + ?Sized>(
     let mut outcome = Err(ContourFailure::NotInteger { value: Complex64::default() });
     let mut edges = Vec::new();
     let mut contour = *region;
+    // Only the first attempt, on the region itself, can reuse anything.
+    let mut reuse = Some(reuse);
     for attempt in 0..=OUTWARD_MOVES.len() {
-        let reuse = if attempt == 0 { reuse } else { ContourReuse::default() };
+        let reuse = reuse.take().unwrap_or_default();
         match contour::integrate_sharing(f, &contour, &options.contour, &mut stats.contour_evaluations, reuse)
         {
             Ok((ints, own)) => {
