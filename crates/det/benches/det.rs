@@ -9,6 +9,7 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use judder_det::contour::SEGMENT_NODES;
 use judder_det::{
     CharacteristicMatrix, DEFAULT_SIGMA_RANGE, Parameter, Region, RootDerivatives, RootOptions, StripSolver,
     find_roots, solve_strip,
@@ -28,11 +29,12 @@ fn evaluation(c: &mut Criterion) {
     c.bench_function("log_derivative (adjugate form, before issue 15)", |b| {
         b.iter(|| matrix.log_derivative_adjugate(black_box(s)))
     });
-    // The 21 nodes of one quadrature segment on the right edge of strip
-    // N = 10 (σ = 0.5), together: the time divided by 21 is per point.
+    // The SEGMENT_NODES (15) nodes of one quadrature segment on the right
+    // edge of strip N = 10 (σ = 0.5), together: the time divided by 15 is
+    // per point.
     let (mid, half) = (Complex64::new(0.5, 10.0), Complex64::new(0.0, 0.5));
-    let mut values = [Complex64::default(); 21];
-    c.bench_function("log_derivatives, one 21-node segment (closed form)", |b| {
+    let mut values = [Complex64::default(); SEGMENT_NODES];
+    c.bench_function("log_derivatives, one 15-node segment (closed form)", |b| {
         b.iter(|| matrix.segment_log_derivatives(black_box(mid), black_box(half), &mut values))
     });
     c.bench_function("log_derivative (faer LU)", |b| b.iter(|| matrix.log_derivative_faer(black_box(s))));

@@ -304,7 +304,7 @@ impl DetPolynomials {
 /// [`SEGMENT_NODES`] rounded up to a whole number of vectors for every lane
 /// count pulp dispatches to (1, 4 or 8 f64 lanes); the extra lanes repeat
 /// node 0 and are discarded.
-const PADDED_NODES: usize = 24;
+const PADDED_NODES: usize = SEGMENT_NODES.next_multiple_of(8);
 
 /// The real and imaginary parts of the padded nodes, one plane each.
 #[derive(Clone, Copy)]

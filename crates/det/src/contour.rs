@@ -8,10 +8,10 @@
 //! Lyness, "A numerical method for locating the zeros of an analytic
 //! function", Math. Comp. 21, 1967).
 //!
-//! Each edge is integrated by adaptive 21-point Gauss–Kronrod quadrature
-//! (Piessens et al., QUADPACK, routine QK21), bisecting a segment until the
-//! difference between the embedded 10-point Gauss and the Kronrod result is
-//! below its share of the tolerance. A zero on or very near the contour
+//! Each edge is integrated by adaptive 15-point Gauss–Kronrod quadrature
+//! (Piessens et al., QUADPACK, routine QK15), bisecting a segment until the
+//! error estimated from the difference between the embedded 7-point Gauss
+//! and the Kronrod result is below its share of the tolerance. A zero on or very near the contour
 //! shows as a huge integrand or a segment that will not converge; then the
 //! integral is refused and the caller moves the edge.
 
@@ -31,101 +31,39 @@ pub const MAX_MOMENT: usize = 8;
 /// wrong root.
 const ERROR_MOMENTS: usize = 3;
 
-/// QK21 abscissae on [−1, 1] (non-negative half, descending), QUADPACK.
+/// QK15 abscissae on [−1, 1] (non-negative half, descending, the centre
+/// last), QUADPACK.
 #[allow(clippy::excessive_precision)] // QUADPACK's published digits, kept verbatim
-const XGK21: [f64; 11] = [
-    0.995_657_163_025_808_080_735_527_280_689_003,
-    0.973_906_528_517_171_720_077_964_012_084_452,
-    0.930_157_491_355_708_226_001_207_180_059_508,
-    0.865_063_366_688_984_510_732_096_688_423_493,
-    0.780_817_726_586_416_897_063_717_578_345_042,
-    0.679_409_568_299_024_406_234_327_365_114_874,
-    0.562_757_134_668_604_683_339_000_099_272_694,
-    0.433_395_394_129_247_190_799_265_943_165_784,
-    0.294_392_862_701_460_198_131_126_603_103_866,
-    0.148_874_338_981_631_210_884_826_001_129_720,
+const XGK15: [f64; 8] = [
+    0.991_455_371_120_812_639_206_854_697_526_329,
+    0.949_107_912_342_758_524_526_189_684_047_851,
+    0.864_864_423_359_769_072_789_712_788_640_926,
+    0.741_531_185_599_394_439_863_864_773_280_788,
+    0.586_087_235_467_691_130_294_144_845_693_013,
+    0.405_845_151_377_397_166_906_606_412_076_961,
+    0.207_784_955_007_898_467_600_689_403_773_245,
     0.0,
 ];
-/// QK21 Kronrod weights matching [`XGK21`].
+/// QK15 Kronrod weights matching [`XGK15`].
 #[allow(clippy::excessive_precision)] // QUADPACK's published digits, kept verbatim
-const WGK21: [f64; 11] = [
-    0.011_694_638_867_371_874_278_064_396_062_192,
-    0.032_558_162_307_964_727_478_818_972_459_390,
-    0.054_755_896_574_351_996_031_381_300_244_580,
-    0.075_039_674_810_919_952_767_043_140_916_190,
-    0.093_125_454_583_697_605_535_065_465_083_366,
-    0.109_387_158_802_297_641_899_210_590_325_805,
-    0.123_491_976_262_065_851_077_600_525_478_000,
-    0.134_709_217_311_473_325_928_054_001_771_707,
-    0.142_775_938_577_060_080_797_094_273_138_717,
-    0.147_739_104_901_338_491_374_841_515_972_068,
-    0.149_445_554_002_916_905_664_936_468_389_821,
+const WGK15: [f64; 8] = [
+    0.022_935_322_010_529_224_963_732_008_058_970,
+    0.063_092_092_629_978_553_290_700_663_189_204,
+    0.104_790_010_322_250_183_839_876_322_541_518,
+    0.140_653_259_715_525_918_745_189_590_510_238,
+    0.169_004_726_639_267_902_826_583_426_598_550,
+    0.190_350_578_064_785_409_913_256_402_421_014,
+    0.204_432_940_075_298_892_414_161_999_234_649,
+    0.209_482_141_084_727_828_012_999_174_891_714,
 ];
-/// 10-point Gauss weights for the odd-indexed abscissae XGK21[1], XGK21[3], …
+/// 7-point Gauss weights for the odd-indexed abscissae XGK15[1], XGK15[3],
+/// XGK15[5] and (last) the centre XGK15[7].
 #[allow(clippy::excessive_precision)] // QUADPACK's published digits, kept verbatim
-const WG21: [f64; 5] = [
-    0.066_671_344_308_688_137_593_568_809_893_332,
-    0.149_451_349_150_580_593_145_776_339_657_697,
-    0.219_086_362_515_982_043_995_534_934_228_163,
-    0.269_266_719_309_996_355_091_226_921_569_469,
-    0.295_524_224_714_752_870_173_892_994_651_338,
-];
-
-/// QK31 abscissae on [−1, 1] (non-negative half, descending), QUADPACK.
-#[allow(clippy::excessive_precision)] // QUADPACK's published digits, kept verbatim
-#[cfg(test)]
-const XGK31: [f64; 16] = [
-    0.998_002_298_693_397_060_285_172_840_152_271,
-    0.987_992_518_020_485_428_489_565_718_586_613,
-    0.967_739_075_679_139_134_257_347_978_784_337,
-    0.937_273_392_400_705_904_307_758_947_710_209,
-    0.897_264_532_344_081_900_882_509_656_454_496,
-    0.848_206_583_410_427_216_200_648_320_774_217,
-    0.790_418_501_442_465_932_967_649_294_817_947,
-    0.724_417_731_360_170_047_416_186_054_613_938,
-    0.650_996_741_297_416_970_533_735_895_313_275,
-    0.570_972_172_608_538_847_537_226_737_253_911,
-    0.485_081_863_640_239_680_693_655_740_232_351,
-    0.394_151_347_077_563_369_897_207_370_981_045,
-    0.299_180_007_153_168_812_166_780_024_266_389,
-    0.201_194_093_997_434_522_300_628_303_394_596,
-    0.101_142_066_918_717_499_027_074_231_447_392,
-    0.0,
-];
-/// QK31 Kronrod weights matching [`XGK31`].
-#[allow(clippy::excessive_precision)] // QUADPACK's published digits, kept verbatim
-#[cfg(test)]
-const WGK31: [f64; 16] = [
-    0.005_377_479_872_923_348_987_792_051_430_128,
-    0.015_007_947_329_316_122_538_374_763_075_807,
-    0.025_460_847_326_715_320_186_874_001_019_653,
-    0.035_346_360_791_375_846_222_037_948_478_360,
-    0.044_589_751_324_764_876_608_227_299_373_280,
-    0.053_481_524_690_928_087_265_343_147_239_430,
-    0.062_009_567_800_670_640_285_139_230_960_803,
-    0.069_854_121_318_728_258_709_520_077_099_147,
-    0.076_849_680_757_720_378_894_432_777_482_659,
-    0.083_080_502_823_133_021_038_289_247_286_104,
-    0.088_564_443_056_211_770_647_275_443_693_774,
-    0.093_126_598_170_825_321_225_486_872_747_346,
-    0.096_642_726_983_623_678_505_179_907_627_589,
-    0.099_173_598_721_791_959_332_393_173_484_603,
-    0.100_769_845_523_875_595_044_946_662_617_570,
-    0.101_330_007_014_791_549_017_374_792_767_493,
-];
-/// 15-point Gauss weights for the odd-indexed abscissae XGK31[1], XGK31[3],
-/// …, XGK31[13] and (last) the centre XGK31[15].
-#[allow(clippy::excessive_precision)] // QUADPACK's published digits, kept verbatim
-#[cfg(test)]
-const WG31: [f64; 8] = [
-    0.030_753_241_996_117_268_354_628_393_577_204,
-    0.070_366_047_488_108_124_709_267_416_450_667,
-    0.107_159_220_467_171_935_011_869_546_685_869,
-    0.139_570_677_926_154_314_447_804_794_511_028,
-    0.166_269_205_816_993_933_553_200_860_481_209,
-    0.186_161_000_015_562_211_026_800_561_866_423,
-    0.198_431_485_327_111_576_456_118_326_443_839,
-    0.202_578_241_925_561_272_880_620_199_967_519,
+const WG15: [f64; 4] = [
+    0.129_484_966_168_869_693_270_611_432_679_082,
+    0.279_705_391_489_276_667_901_467_771_423_780,
+    0.381_830_050_505_118_944_950_369_775_488_975,
+    0.417_959_183_673_469_387_755_102_040_816_327,
 ];
 
 /// Settings of [`integrate`].
@@ -133,8 +71,12 @@ const WG31: [f64; 8] = [
 pub struct ContourOptions {
     /// Absolute tolerance on the normalised moments (1/2πi)∮ζᵏ f'/f dz,
     /// k ≤ 2, relative to max|ζ|ᵏ on the contour, shared among segments in
-    /// proportion to their length. Default 1e-7: the count needs far less,
-    /// and Newton polishes the roots seeded from the moments to round-off.
+    /// proportion to their length, on QUADPACK's estimate min(d, (200d)^1.5)
+    /// from the Gauss–Kronrod difference d. Default 1e-4: the count is
+    /// accepted within 1e-3 of an integer and d itself is then below 1.1e-5;
+    /// the moments only seed Newton, which polishes the roots to round-off,
+    /// and the certificate compares the power sums of the polished roots
+    /// with the moments within the error estimated here.
     pub tolerance: f64,
     /// Deepest bisection of an edge (segments of 2^−depth of the edge) before
     /// the edge is declared to pass too close to a zero. Default 7.
@@ -146,7 +88,7 @@ pub struct ContourOptions {
 
 impl Default for ContourOptions {
     fn default() -> Self {
-        Self { tolerance: 1e-7, max_depth: 7, near_root_ratio: 1e3 }
+        Self { tolerance: 1e-4, max_depth: 7, near_root_ratio: 1e3 }
     }
 }
 
@@ -238,18 +180,14 @@ struct KronrodRule {
     wg: &'static [f64],
 }
 
-/// QUADPACK's QK21: 10-point Gauss inside 21-point Kronrod.
-const QK21: KronrodRule = KronrodRule { xgk: &XGK21, wgk: &WGK21, wg: &WG21 };
-/// QUADPACK's QK31, kept as the reference the tests check QK21 against.
-#[cfg(test)]
-const QK31: KronrodRule = KronrodRule { xgk: &XGK31, wgk: &WGK31, wg: &WG31 };
-/// The rule of every segment. QK21 needs 97 evaluations per paper strip on
-/// average against 134 for QK31 (the error is judged on μ_0..μ_2 only),
-/// at the same certified results.
-const RULE: KronrodRule = QK21;
+/// QUADPACK's QK15: 7-point Gauss inside 15-point Kronrod, the rule of
+/// every segment. On the paper sweep it needs 49 evaluations per cell on
+/// average at the default tolerance, against 70 for QK21 at 1e-7 (and
+/// still 67 at 1e-4), with the same certified roots to 1e-14.
+const RULE: KronrodRule = KronrodRule { xgk: &XGK15, wgk: &WGK15, wg: &WG15 };
 
 /// Nodes of [`RULE`] per segment.
-pub const SEGMENT_NODES: usize = 21;
+pub const SEGMENT_NODES: usize = 15;
 const NODES: usize = SEGMENT_NODES;
 
 /// The non-zero abscissae of [`RULE`] on [−1, 1] (non-negative half,
@@ -866,7 +804,7 @@ mod tests {
     /// constants.
     #[test]
     fn kronrod_constants_are_exact_for_polynomials() {
-        for (rule, gauss_points) in [(&QK21, 10u32), (&QK31, 15)] {
+        for (rule, gauss_points) in [(&RULE, 7u32)] {
             let centre = rule.xgk.len() - 1;
             let gauss_weight = |j: usize| if j % 2 == 1 { rule.wg[j / 2] } else { 0.0 };
             for k in 0..=3 * gauss_points + 1 {
@@ -903,9 +841,11 @@ mod tests {
         assert_eq!(ints.count, 3);
         for k in 1..=ints.count {
             let want: Complex64 = roots[..3].iter().map(|&r| ints.normalise(r).powu(k as u32)).sum();
-            assert!((ints.moments[k] - want).norm() < 1e-8, "k = {k}");
+            // Within the estimated error, itself within the tolerance.
+            assert!((ints.moments[k] - want).norm() <= ints.error, "k = {k}: {ints:?}");
         }
-        assert!(n >= 4 * 21);
+        assert!(ints.error <= ContourOptions::default().tolerance);
+        assert!(n >= 4 * SEGMENT_NODES);
     }
 
     /// The moments from the real-weighted sums equal the direct sums of

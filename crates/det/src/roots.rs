@@ -31,8 +31,9 @@ pub struct RootOptions {
     /// Deepest recursive subdivision of the rectangle. Default 12.
     pub max_depth: u32,
     /// Tolerance on |Σζ_jᵏ − μ_k| in the certificate (ζ normalised to the
-    /// contour, |ζ| ≤ √2). Default 1e-6: the moments are accurate to ~1e-9,
-    /// and a missing or foreign root changes a power sum by O(|ζ|ᵏ).
+    /// contour, |ζ| ≤ √2), on top of the moments' estimated quadrature error
+    /// ([`crate::contour::ContourIntegrals::error`]). Default 1e-6: a
+    /// missing or foreign root changes a power sum by O(|ζ|ᵏ).
     pub power_sum_tolerance: f64,
 }
 
