@@ -31,8 +31,9 @@ use num_complex::Complex64;
 use crate::contour::SEGMENT_NODES;
 
 /// The instruction set pulp dispatches to, detected once: a single
-/// evaluation is short enough for the detection to show.
-static ARCH: std::sync::LazyLock<pulp::Arch> = std::sync::LazyLock::new(pulp::Arch::new);
+/// evaluation, a segment's kernel and its rule sums are short enough for
+/// the detection to show.
+pub(crate) static ARCH: std::sync::LazyLock<pulp::Arch> = std::sync::LazyLock::new(pulp::Arch::new);
 
 /// Coefficients of a real polynomial of degree ≤ 6, lowest power first.
 type Sextic = [f64; 7];
@@ -373,7 +374,7 @@ impl DetPolynomials {
         out: &mut [Complex64; SEGMENT_NODES],
     ) {
         let mut kernel = SegmentKernel::new(self, points);
-        pulp::Arch::new().dispatch(&mut kernel);
+        ARCH.dispatch(&mut kernel);
         kernel.write_log_derivatives(out);
     }
 }

@@ -283,7 +283,7 @@ fn rule_sums(values: &[Complex64; NODES]) -> [Complex64; RULE_SUMS] {
         kernel.parts[group][lane] = value.re;
         kernel.parts[group][lane + 1] = value.im;
     }
-    pulp::Arch::new().dispatch(&mut kernel);
+    crate::closed_form::ARCH.dispatch(&mut kernel);
     kernel.lanes.map(|lanes| Complex64::new(lanes[0] + lanes[2], lanes[1] + lanes[3]))
 }
 
@@ -778,17 +778,20 @@ fn sample_segment<F: LogDerivative + ?Sized>(
     let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
     f.segment_log_derivatives(mid, half, &mut seg.values);
     *evaluations += NODES;
-    for (i, value) in seg.values.iter_mut().enumerate() {
-        let l = *value;
-        // The node itself only for the error.
-        let node = || segment_nodes(mid, half)[i];
-        if !(l.re.is_finite() && l.im.is_finite()) {
-            return Err((node(), l.re.is_infinite() || l.im.is_infinite()));
+    // One comparison per node in the common case: NaN and ∞ fail it too,
+    // and the refusal then names the first offending node.
+    if !seg.values.iter().all(|l| l.norm_sqr() <= bound_squared) {
+        for (l, node) in seg.values.iter().zip(segment_nodes(mid, half)) {
+            if !(l.re.is_finite() && l.im.is_finite()) {
+                return Err((node, l.re.is_infinite() || l.im.is_infinite()));
+            }
+            if l.norm_sqr() > bound_squared {
+                return Err((node, true));
+            }
         }
-        if l.norm_sqr() > bound_squared {
-            return Err((node(), true));
-        }
-        *value = l * jacobian;
+    }
+    for value in &mut seg.values {
+        *value *= jacobian;
     }
     seg.sums = rule_sums(&seg.values);
     Ok(())
