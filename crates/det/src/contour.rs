@@ -395,17 +395,13 @@ impl SegmentSamples {
         // Error of moment k relative to the size r^k of ζ^k on the segment,
         // with QUADPACK's estimate min(d, (200 d)^1.5) for the Kronrod result
         // given the Gauss–Kronrod difference d (Piessens et al., 1983).
-        let r = ((self.a - center) * inv_scale)
-            .norm_sqr()
-            .max(((self.b - center) * inv_scale).norm_sqr())
-            .max(1.0)
-            .sqrt();
-        let mut size = 1.0;
-        let mut difference_squared = 0.0_f64;
-        for d in &differences {
-            difference_squared = difference_squared.max(d.norm_sqr() / (size * size));
-            size *= r;
-        }
+        let inv_r_squared = 1.0
+            / ((self.a - center) * inv_scale)
+                .norm_sqr()
+                .max(((self.b - center) * inv_scale).norm_sqr())
+                .max(1.0);
+        let [d0, d1, d2] = differences.map(|d| d.norm_sqr());
+        let difference_squared = d0.max(d1 * inv_r_squared).max(d2 * (inv_r_squared * inv_r_squared));
         let difference = difference_squared.sqrt();
         let scaled = 200.0 * difference;
         (kronrod, difference.min(scaled * scaled.sqrt()))
@@ -583,8 +579,40 @@ fn coarsen(depths: &mut Vec<u32>) {
     depths.truncate(written);
 }
 
+/// Vectors of finished quadratures handed back for the next contours to
+/// fill, so that a run of contours (the strips of one speed) allocates
+/// nothing once the first few have been integrated.
+#[derive(Debug, Default)]
+pub struct QuadratureStorage {
+    /// Emptied segment vectors of edges no longer needed.
+    segments: Vec<Vec<SegmentSamples>>,
+    /// The bisection stack.
+    stack: Vec<Segment>,
+    /// An emptied vector of a contour's four edges.
+    edges: Vec<EdgeQuadrature>,
+}
+
+impl QuadratureStorage {
+    /// Takes back the vectors of `edges`, and `edges` itself.
+    pub fn recycle(&mut self, mut edges: Vec<EdgeQuadrature>) {
+        for edge in edges.drain(..) {
+            let mut segments = edge.segments;
+            segments.clear();
+            self.segments.push(segments);
+        }
+        self.edges = edges;
+    }
+
+    /// An empty segment vector with room for `capacity` segments.
+    fn segments(&mut self, capacity: usize) -> Vec<SegmentSamples> {
+        let mut segments = self.segments.pop().unwrap_or_default();
+        segments.reserve(capacity);
+        segments
+    }
+}
+
 /// What the quadrature of a rectangle can take from earlier ones.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Default)]
 pub struct ContourReuse<'a> {
     /// The quadrature of an edge this contour shares with a neighbour,
     /// which traversed it the other way (the neighbouring strip's top edge
@@ -596,6 +624,8 @@ pub struct ContourReuse<'a> {
     /// none. Every segment is still accepted only within its error budget
     /// and bisected further when it is not.
     pub layouts: &'a [EdgeLayout],
+    /// Where the vectors of the quadrature come from; None: allocated.
+    pub storage: Option<&'a mut QuadratureStorage>,
 }
 
 /// As [`integrate`], reusing the quadrature `reuse.shared` if it is one of
@@ -619,11 +649,14 @@ pub fn integrate_sharing<F: LogDerivative + ?Sized>(
         let (moments, e) = seg.leading_moments(center, scale);
         (e <= options.tolerance * length(seg.b - seg.a) / perimeter).then_some((moments, e))
     };
-    let ContourReuse { mut shared, layouts } = reuse;
+    let ContourReuse { mut shared, layouts, storage } = reuse;
+    let mut allocated = QuadratureStorage::default();
+    let storage = storage.unwrap_or(&mut allocated);
     let mut total = EdgeSums::default();
-    let mut edges = Vec::with_capacity(4);
+    let mut edges = std::mem::take(&mut storage.edges);
+    edges.reserve(4);
     // The first division of each edge, then the quadrature's stack.
-    let mut stack = Vec::with_capacity(8);
+    let mut stack = std::mem::take(&mut storage.stack);
     for (k, edge) in Edge::ALL.into_iter().enumerate() {
         let (a, b) = (corners[k], corners[(k + 1) % 4]);
         let reused = shared.take_if(|e| e.start == b && e.end == a).and_then(|mut q| {
@@ -648,8 +681,9 @@ pub fn integrate_sharing<F: LogDerivative + ?Sized>(
                         0
                     }
                 };
+                let segments = storage.segments(stack.len());
                 let (mut quadrature, sums) =
-                    integrate_edge(f, &mut stack, edge, bound, options, &accept, evaluations)?;
+                    integrate_edge(f, &mut stack, segments, edge, bound, options, &accept, evaluations)?;
                 quadrature.clean = clean;
                 (quadrature, sums)
             }
@@ -657,6 +691,7 @@ pub fn integrate_sharing<F: LogDerivative + ?Sized>(
         total.add((sums.moments, sums.error));
         edges.push(quadrature);
     }
+    storage.stack = stack;
     let EdgeSums { moments: leading, error } = total;
     let value = leading[0];
     let nearest = value.re.round();
@@ -716,10 +751,13 @@ type Segment = (Complex64, Complex64, u32);
 /// Adaptive quadrature of one edge, starting from the division in `stack`
 /// (segments in order, the whole edge a → b at depth 0 without a layout;
 /// the storage is then the quadrature's stack): bisect until `accept` takes
-/// every segment (it meets its share of the tolerance).
+/// every segment (it meets its share of the tolerance). The accepted
+/// segments go into `segments` (empty).
+#[allow(clippy::too_many_arguments)] // the quadrature's state, each needed
 fn integrate_edge<F: LogDerivative + ?Sized>(
     f: &F,
     stack: &mut Vec<Segment>,
+    mut segments: Vec<SegmentSamples>,
     edge: Edge,
     bound: f64,
     options: &ContourOptions,
@@ -727,7 +765,6 @@ fn integrate_edge<F: LogDerivative + ?Sized>(
     evaluations: &mut usize,
 ) -> Result<(EdgeQuadrature, EdgeSums), ContourFailure> {
     let (a, b) = (stack[0].0, stack[stack.len() - 1].1);
-    let mut segments = Vec::with_capacity(stack.len());
     let mut sums = EdgeSums::default();
     // Last pushed first out.
     stack.reverse();
@@ -914,6 +951,7 @@ mod tests {
         let (quadrature, _) = integrate_edge(
             &f,
             &mut vec![(a, b, 0)],
+            Vec::new(),
             Edge::Right,
             1e6,
             &ContourOptions::default(),
@@ -931,6 +969,7 @@ mod tests {
         let (second, _) = integrate_edge(
             &f,
             &mut rebuilt.clone(),
+            Vec::new(),
             Edge::Right,
             1e6,
             &ContourOptions::default(),
@@ -952,6 +991,26 @@ mod tests {
         assert_eq!(divide(&chain(15)), vec![(a, b, 0)]);
     }
 
+    /// Quadratures filling recycled vectors give the same integrals, bit for
+    /// bit, as those allocating theirs, and take the vectors back.
+    #[test]
+    fn recycled_storage_changes_nothing() {
+        let f = Poly(vec![Complex64::new(0.1, 0.2), Complex64::new(-0.3, -0.1)]);
+        let options = ContourOptions::default();
+        let mut storage = QuadratureStorage::default();
+        for strip in 0..3 {
+            let y = f64::from(strip) - 0.5;
+            let region = Region::new(-0.5, 0.5, y, y + 1.0).unwrap();
+            let (mut plain_n, mut recycled_n) = (0, 0);
+            let plain = integrate(&f, &region, &options, &mut plain_n).unwrap();
+            let reuse = ContourReuse { storage: Some(&mut storage), ..ContourReuse::default() };
+            let (recycled, edges) = integrate_sharing(&f, &region, &options, &mut recycled_n, reuse).unwrap();
+            assert_eq!((plain, plain_n), (recycled, recycled_n), "strip {strip}");
+            storage.recycle(edges);
+            assert_eq!((storage.segments.len(), storage.edges.capacity() >= 4), (4, true));
+        }
+    }
+
     /// Counts and moments from a contour started on a finer division than
     /// it needs agree with the adaptive ones.
     #[test]
@@ -963,7 +1022,7 @@ mod tests {
         let plain = integrate(&f, &region, &options, &mut plain_n).unwrap();
         let fine = EdgeLayout { depths: vec![2; 4], clean: 0 };
         let layouts = [fine.clone(), fine.clone(), fine.clone(), fine];
-        let reuse = ContourReuse { shared: None, layouts: &layouts };
+        let reuse = ContourReuse { shared: None, layouts: &layouts, storage: None };
         let (from_layout, _) = integrate_sharing(&f, &region, &options, &mut layout_n, reuse).unwrap();
         assert_eq!(plain.count, from_layout.count);
         assert_eq!(layout_n, 16 * NODES);

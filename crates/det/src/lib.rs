@@ -195,12 +195,14 @@ pub struct StripSolver<'a> {
     options: &'a RootOptions,
     /// Quadrature of the top edge of the last strip solved.
     last_top: Option<contour::EdgeQuadrature>,
+    /// The vectors of the other edges, for the next strip's quadrature.
+    storage: contour::QuadratureStorage,
 }
 
 impl<'a> StripSolver<'a> {
     /// A solver for one operating point and σ range.
     pub fn new(matrix: &'a CharacteristicMatrix, sigma_range: (f64, f64), options: &'a RootOptions) -> Self {
-        Self { matrix, sigma_range, options, last_top: None }
+        Self { matrix, sigma_range, options, last_top: None, storage: contour::QuadratureStorage::default() }
     }
 
     /// All roots of strip `hot_spots`; see [`solve_strip`].
@@ -236,7 +238,11 @@ impl<'a> StripSolver<'a> {
         mut layouts: Vec<contour::EdgeLayout>,
     ) -> Result<LabelledStrip, DetError> {
         let region = Region::strip(hot_spots, self.sigma_range.0, self.sigma_range.1)?;
-        let reuse = contour::ContourReuse { shared: self.last_top.take(), layouts: &layouts };
+        let reuse = contour::ContourReuse {
+            shared: self.last_top.take(),
+            layouts: &layouts,
+            storage: Some(&mut self.storage),
+        };
         let (set, mut edges) = find_roots_sharing(self.matrix, &region, hints, self.options, reuse);
         layouts.resize_with(edges.len(), contour::EdgeLayout::default);
         for (layout, edge) in layouts.iter_mut().zip(&edges) {
@@ -244,6 +250,7 @@ impl<'a> StripSolver<'a> {
         }
         // Edge::ALL order: bottom, right, top, left.
         self.last_top = (edges.len() == 4).then(|| edges.swap_remove(2));
+        self.storage.recycle(edges);
         let branches = classify(self.matrix, &set.roots);
         let roots = set.roots.iter().zip(branches).map(|(&s, branch)| LabelledRoot { s, branch }).collect();
         Ok(LabelledStrip {
