@@ -73,7 +73,9 @@ pub fn rates_at_speeds(def: &SweepDefinition, speeds: &[f64]) -> Result<Vec<Ther
 /// whole speed grid, not of the unit: interval j holds the speeds
 /// j·[`RATE_NODE_SPACING`] ..= (j+1)·[`RATE_NODE_SPACING`] (the last one
 /// ends at the last speed), and each is interpolated on its own by
-/// [`interpolate_rates`]. Neighbouring intervals share their end node, and
+/// [`interpolate_rates`]; a node takes the model's own run (its rates in
+/// every interval it ends), so a unit, whose first speed is a node, needs
+/// one interval. Neighbouring intervals share their end node, and
 /// the units of a map share the model's runs through
 /// [`MapPlan::thermal_runs`], so the paper grid runs the model about twice
 /// per interval instead of three times per unit. A speed's rates depend
@@ -93,6 +95,12 @@ pub fn unit_rates(map: &MapPlan, unit: usize) -> Result<Vec<ThermalRates>, Sweep
     let mut k = indices.start;
     while k < indices.end {
         let start = k / RATE_NODE_SPACING * RATE_NODE_SPACING;
+        if k == start {
+            // A node: the model's own rates, as every interval ending there has them.
+            rates.push(exact(def.speeds().at(k))?);
+            k += 1;
+            continue;
+        }
         let end = (start + RATE_NODE_SPACING).min(last);
         let speeds: Vec<f64> = (start..=end).map(|i| def.speeds().at(i)).collect();
         let interval = interpolate_rates(&speeds, exact, |f| model.regime(f))?;
@@ -195,24 +203,29 @@ pub struct RateRegime {
     pub steps_per_rev: u64,
 }
 
-/// Speeds between two exact nodes of the interpolated thermal rates: 63,
-/// so that an interval of the speed grid holds 64 speeds, its two ends
-/// nodes and its middle the first check point (the paper grid: about 2
+/// Speeds between two exact nodes of the interpolated thermal rates:
+/// [`crate::plan::SPEEDS_PER_UNIT`], so that a unit's first speed is a node
+/// and its other speeds lie in one interval, which no other unit needs
+/// (units computed side by side never wait for each other's model runs);
+/// the interval's middle is its first check point (the paper grid: about 2
 /// model runs per interval where the line through its ends holds).
-pub const RATE_NODE_SPACING: usize = 63;
+pub const RATE_NODE_SPACING: usize = crate::plan::SPEEDS_PER_UNIT;
 
 /// Fewest consecutive speeds whose thermal rates are interpolated (the two
 /// ends exact, checked at the middle); fewer are all exact.
 pub const MIN_INTERPOLATED_REGIME: usize = 5;
 
 /// Largest relative error of α − 1 and of 1 − β accepted at a check point
-/// (the midpoints between nodes), 0.01 %.
-pub const RATE_CHECK_TOLERANCE: f64 = 1e-4;
+/// (the midpoints between nodes), 0.02 %: the paper grid's rates are then
+/// within 0.032 % of the model at every speed (0.021 % at 0.01 %, with 38
+/// more runs of the model: 387 against 349).
+pub const RATE_CHECK_TOLERANCE: f64 = 2e-4;
 
 /// Halvings of a stretch of speeds whose check failed before it is split by
 /// [`RateRegime`] instead: two, which saves the split where the line missed
-/// only because the stretch was long (the paper grid: 383 model runs for
-/// 9001 speeds; 519 without halving, 414 with one, 381 with three).
+/// only because the stretch was long (the paper grid, when the check was
+/// 0.01 % and intervals 63 speeds long: 383 model runs for 9001 speeds;
+/// 519 without halving, 414 with one, 381 with three).
 pub const RATE_BISECTIONS: u32 = 2;
 
 /// The rates at `speeds` (ascending) from `exact`, the thermal model at one
@@ -514,20 +527,20 @@ mod tests {
             speeds.splice(0..0, map.unit_speeds(unit).map(|k| def.speeds().at(k)));
             rates.splice(0..0, own);
         }
-        // Intervals 0..=63, 63..=126, 126..=189 and 189..=199: five nodes
-        // and four first check points for 200 speeds, and the halvings of
-        // the stretches whose lines missed; each unit alone needs its
-        // intervals again: units 1 and 2 both need interval 2, units 2 and
-        // 3 interval 3.
-        assert_eq!(map.thermal_runs().len(), 19);
-        assert_eq!(alone_runs, 36);
+        // Intervals 0..=64, 64..=128, 128..=192 and 192..=199, one per
+        // unit: five nodes and four first check points for 200 speeds, and
+        // the halvings of the stretches whose lines missed; alone, each
+        // unit needs only its own interval, so only the three nodes that
+        // two units share run twice.
+        assert_eq!(map.thermal_runs().len(), 20);
+        assert_eq!(alone_runs, 20 + 3);
         for (&f, got) in speeds.iter().zip(&rates).step_by(7) {
             let want = paper_rates(f).unwrap();
             let relative = |got: f64, want: f64| ((got - want) / want).abs();
             assert!(relative(got.alpha - 1.0, want.alpha - 1.0) < 1e-3, "{f} Hz: {got:?} vs {want:?}");
             assert!(relative(1.0 - got.beta, 1.0 - want.beta) < 1e-3, "{f} Hz: {got:?} vs {want:?}");
         }
-        assert_eq!(rates[63], paper_rates(speeds[63]).unwrap(), "a node is exact");
+        assert_eq!(rates[64], paper_rates(speeds[64]).unwrap(), "a node is exact");
         let fixed = crate::parse_sweep(
             r#"{"speed_hz": {"from": 41, "to": 41.5, "step": 0.01}, "hot_spots": {"from": 1, "to": 1}}"#,
             "t",
