@@ -11,9 +11,10 @@
 //! Each edge is integrated by adaptive 15-point Gauss–Kronrod quadrature
 //! (Piessens et al., QUADPACK, routine QK15), bisecting a segment until the
 //! error estimated from the difference between the embedded 7-point Gauss
-//! and the Kronrod result is below its share of the tolerance. A zero on or very near the contour
-//! shows as a huge integrand or a segment that will not converge; then the
-//! integral is refused and the caller moves the edge.
+//! and the Kronrod result is below its share of the tolerance. A zero on or
+//! very near the contour shows as a huge integrand or a segment that will
+//! not converge; then the integral is refused and the caller moves the
+//! edge.
 
 use num_complex::Complex64;
 
@@ -839,29 +840,28 @@ mod tests {
     use super::*;
     use crate::test_functions::Poly;
 
-    /// Each Gauss rule integrates x^k exactly up to degree 2g − 1 and each
-    /// Kronrod rule up to 3g + 1 (g Gauss points): guards the transcribed
-    /// constants.
+    /// The rule's Gauss part integrates x^k exactly up to degree 2g − 1 and
+    /// its Kronrod part up to 3g + 1 (g = 7 Gauss points): guards the
+    /// transcribed constants.
     #[test]
     fn kronrod_constants_are_exact_for_polynomials() {
-        for (rule, gauss_points) in [(&RULE, 7u32)] {
-            let centre = rule.xgk.len() - 1;
-            let gauss_weight = |j: usize| if j % 2 == 1 { rule.wg[j / 2] } else { 0.0 };
-            for k in 0..=3 * gauss_points + 1 {
-                let exact = if k % 2 == 1 { 0.0 } else { 2.0 / f64::from(k + 1) };
-                let at_centre = if k == 0 { 1.0 } else { 0.0 };
-                let mut kronrod = rule.wgk[centre] * at_centre;
-                let mut gauss = gauss_weight(centre) * at_centre;
-                for j in 0..centre {
-                    let x = rule.xgk[j];
-                    let both = x.powi(k as i32) + (-x).powi(k as i32);
-                    kronrod += rule.wgk[j] * both;
-                    gauss += gauss_weight(j) * both;
-                }
-                assert!((kronrod - exact).abs() < 1e-14, "{gauss_points}: Kronrod, degree {k}");
-                if k < 2 * gauss_points {
-                    assert!((gauss - exact).abs() < 1e-14, "{gauss_points}: Gauss, degree {k}");
-                }
+        let (rule, gauss_points) = (&RULE, 7u32);
+        let centre = rule.xgk.len() - 1;
+        let gauss_weight = |j: usize| if j % 2 == 1 { rule.wg[j / 2] } else { 0.0 };
+        for k in 0..=3 * gauss_points + 1 {
+            let exact = if k % 2 == 1 { 0.0 } else { 2.0 / f64::from(k + 1) };
+            let at_centre = if k == 0 { 1.0 } else { 0.0 };
+            let mut kronrod = rule.wgk[centre] * at_centre;
+            let mut gauss = gauss_weight(centre) * at_centre;
+            for j in 0..centre {
+                let x = rule.xgk[j];
+                let both = x.powi(k as i32) + (-x).powi(k as i32);
+                kronrod += rule.wgk[j] * both;
+                gauss += gauss_weight(j) * both;
+            }
+            assert!((kronrod - exact).abs() < 1e-14, "{gauss_points}: Kronrod, degree {k}");
+            if k < 2 * gauss_points {
+                assert!((gauss - exact).abs() < 1e-14, "{gauss_points}: Gauss, degree {k}");
             }
         }
     }
