@@ -1,8 +1,8 @@
 //! Sweep checkpoints: `Store::load(&plan, unit)` on the bytes of
 //! `DIR/.partial/unit-000000.ckpt`, for two small fixed plans (fixed
 //! rates: 40 and 41.39 Hz × N 9..=10; thermal rates: 30..31 Hz step 0.5 ×
-//! N 1..=2), then `Store::rows` of an accepted checkpoint (what a resumed
-//! or merged sweep does with it). Three input forms, by the first byte:
+//! N 1..=2), then `Store::load_with_rows` of an accepted checkpoint (what
+//! the merge of a resumed or sharded sweep does with it). Three input forms, by the first byte:
 //!
 //! - anything but 0xFE/0xFF: the file's bytes as they are, loaded against
 //!   both plans (the checksum turns nearly all away: this fuzzes the
@@ -138,12 +138,12 @@ fn load_and_check(plan: &Plan, store: &Store) {
     for (name, count) in work_counters(&unit.stats) {
         assert!(count <= MAX_UNIT_COUNT, "stats.{name} = {count} accepted");
     }
-    let block = store.rows(plan, UNIT, &checkpoint).expect("the rows of an accepted unit can be written");
+    let (_, block) = store.load_with_rows(plan, UNIT).expect("an accepted unit loads with its rows");
     // The block reads back as roots.csv would (header added).
     let (fresh, count) = judder_sweep::store::unit_rows(plan, UNIT, unit);
     assert_eq!(count as usize, roots);
     assert_eq!(checkpoint.rows, count, "the checkpoint's row count disagrees with its cells");
-    assert!(block == fresh, "Store::rows gave a block that is not the unit's rows");
+    assert!(block == fresh, "Store::load_with_rows gave a block that is not the unit's rows");
     {
         let path = store.dir().join("check.csv");
         let mut text = format!("{}\n", <RootRow as judder_results::Row>::header_line()).into_bytes();
@@ -209,9 +209,6 @@ fuzz_target!(|data: &[u8]| {
             }
             let count = u.arbitrary().unwrap_or(0);
             let checkpoint = Checkpoint::new(&fingerprint, unit, &rows, count);
-            if u.arbitrary().unwrap_or(false) {
-                std::fs::write(store.rows_path(0), &rows).unwrap();
-            }
             std::fs::write(&path, checkpoint.to_bytes()).unwrap();
             load_and_check(plan, &store);
         }

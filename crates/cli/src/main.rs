@@ -15,6 +15,12 @@ use std::process::ExitCode;
 use clap::error::{ContextKind, ErrorKind};
 use clap::{Parser, Subcommand};
 
+/// mimalloc, not glibc's allocator: glibc's per-thread arenas gave each
+/// unit's output buffers (its rows, its checkpoint) back to the kernel and
+/// faulted them in again, 18 700 page faults per paper sweep against 500.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// Hot-judder stability maps for car disc brakes.
 ///
 /// Models hot judder as a self-excited vibration with a delay of one disc

@@ -487,7 +487,7 @@ fn kill_and_resume_loop_ends_with_the_reference_bytes() {
         }
         let signal = if (i + i / 4) % 2 == 0 { Signal::Kill } else { Signal::Interrupt };
         // The program refuses a plain run over any file in .partial (a
-        // unit's rows block may be there without its checkpoint).
+        // checkpoint's temporary file may be there without it).
         let resume = !store_files(&out).is_empty();
         let before = checkpoints(&out);
         let stale: Vec<String> = temporaries(&out);

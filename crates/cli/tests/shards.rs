@@ -113,7 +113,7 @@ fn slurm_array_variables_select_the_same_shard_as_the_flag() {
         assert_eq!(a["sweep"], b["sweep"]);
         assert_eq!(a["units"], b["units"]);
         assert_eq!(b["run"]["threads"], 1, "--threads from SLURM_CPUS_PER_TASK");
-        let shard = format!("shards/{index}/.partial/unit-{index:06}.csv");
+        let shard = format!("shards/{index}/.partial/unit-{index:06}.ckpt");
         assert!(bytes(&flag, &shard) == bytes(&array, &shard), "{shard}");
     }
     ok(&["merge", array.to_str().unwrap(), "--quiet"]);

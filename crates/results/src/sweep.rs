@@ -53,34 +53,69 @@ impl Row for RootRow {
         &["speed_hz", "hot_spots", "branch", "sigma", "im", "growth_per_s", "frequency_hz", "certified"];
 }
 
-impl RootRow {
-    /// Appends the row as one CSV record with its newline, byte for byte as
-    /// the csv crate writes it through serde ([`crate::rows_block`]): no
-    /// field of a root row needs quoting.
-    pub fn append_record(&self, out: &mut Vec<u8>) {
-        let mut speed = crate::format::Shortest::new();
-        self.append_record_after(crate::format::write_shortest(self.speed_hz, &mut speed), out);
+/// A block of roots.csv rows (no header), written row by row byte for byte
+/// as the csv crate writes them through serde ([`crate::rows_block`]; no
+/// field of a root row needs quoting), about three times faster: the text
+/// of a speed is formatted once for its rows, and that of a hot-spot
+/// number once for the rows of its cell.
+pub struct RootRowsWriter {
+    out: Vec<u8>,
+    rows: u64,
+    number: crate::format::Shortest,
+    /// The text `speed,hot_spots,` of the cell of the last row.
+    prefix: Vec<u8>,
+    /// The speed's bits and the hot-spot number of `prefix`.
+    prefix_of: Option<(u64, u32)>,
+    /// The length of the speed's text in `prefix`.
+    speed_length: usize,
+}
+
+impl RootRowsWriter {
+    /// An empty block with room for `rows` rows of a typical length.
+    pub fn with_rows(rows: usize) -> Self {
+        // A row is 60 to 110 bytes.
+        Self {
+            out: Vec::with_capacity(rows * 112),
+            rows: 0,
+            number: crate::format::Shortest::new(),
+            prefix: Vec::with_capacity(48),
+            prefix_of: None,
+            speed_length: 0,
+        }
     }
 
-    /// [`Self::append_record`] with the speed already written as `speed`
-    /// (the rows of one speed share it).
-    fn append_record_after(&self, speed: &str, out: &mut Vec<u8>) {
-        let mut number = crate::format::Shortest::new();
-        let mut float = |out: &mut Vec<u8>, x: f64| {
-            out.extend_from_slice(crate::format::write_shortest(x, &mut number).as_bytes());
+    /// Appends `row` as one CSV record with its newline.
+    pub fn push(&mut self, row: &RootRow) {
+        let cell = (row.speed_hz.to_bits(), row.hot_spots);
+        if self.prefix_of != Some(cell) {
+            if self.prefix_of.map(|(speed, _)| speed) == Some(cell.0) {
+                // The speed's text stays: a sweep has many cells per speed.
+                self.prefix.truncate(self.speed_length);
+            } else {
+                self.prefix.clear();
+                self.prefix.extend_from_slice(self.number.format(row.speed_hz).as_bytes());
+                self.prefix.push(b',');
+                self.speed_length = self.prefix.len();
+            }
+            self.prefix.extend_from_slice(itoa_u32(row.hot_spots, &mut [0; 10]));
+            self.prefix.push(b',');
+            self.prefix_of = Some(cell);
+        }
+        let out = &mut self.out;
+        out.extend_from_slice(&self.prefix);
+        out.extend_from_slice(row.branch.name().as_bytes());
+        out.push(b',');
+        for x in [row.sigma, row.im, row.growth_per_s, row.frequency_hz] {
+            out.extend_from_slice(self.number.format(x).as_bytes());
             out.push(b',');
-        };
-        out.extend_from_slice(speed.as_bytes());
-        out.push(b',');
-        out.extend_from_slice(itoa_u32(self.hot_spots, &mut [0; 10]));
-        out.push(b',');
-        out.extend_from_slice(self.branch.name().as_bytes());
-        out.push(b',');
-        float(out, self.sigma);
-        float(out, self.im);
-        float(out, self.growth_per_s);
-        float(out, self.frequency_hz);
-        out.extend_from_slice(if self.certified { b"true\n" } else { b"false\n" });
+        }
+        out.extend_from_slice(if row.certified { b"true\n" } else { b"false\n" });
+        self.rows += 1;
+    }
+
+    /// The block and its number of rows.
+    pub fn finish(self) -> (Vec<u8>, u64) {
+        (self.out, self.rows)
     }
 }
 
@@ -97,23 +132,13 @@ fn itoa_u32(mut n: u32, buffer: &mut [u8; 10]) -> &[u8] {
     }
 }
 
-/// `rows` as a block of roots.csv (no header), as [`crate::rows_block`]
-/// writes them, about three times faster ([`RootRow::append_record`]).
+/// `rows` as a block of roots.csv ([`RootRowsWriter`]).
 pub fn root_rows_block(rows: &[RootRow]) -> Vec<u8> {
-    // A row is 60 to 110 bytes.
-    let mut out = Vec::with_capacity(rows.len() * 112);
-    // The speed's text, written once for the rows of each speed.
-    let mut speed = String::new();
-    let mut speed_bits = None;
+    let mut writer = RootRowsWriter::with_rows(rows.len());
     for row in rows {
-        if speed_bits != Some(row.speed_hz.to_bits()) {
-            speed.clear();
-            speed.push_str(crate::format::write_shortest(row.speed_hz, &mut crate::format::Shortest::new()));
-            speed_bits = Some(row.speed_hz.to_bits());
-        }
-        row.append_record_after(&speed, &mut out);
+        writer.push(row);
     }
-    out
+    writer.finish().0
 }
 
 /// One row of rates.csv: α and β of the Section 2 thermal model at one
@@ -806,6 +831,8 @@ mod tests {
         // text is written once per run), and -0.0 after 0.0.
         let mut runs: Vec<RootRow> =
             rows.iter().flat_map(|row| [*row, *row, RootRow { im: 2.0, ..*row }]).collect();
+        // Rows of one speed and several hot-spot numbers, and back.
+        runs.extend([1, 2, 2, 1].map(|hot_spots| RootRow { hot_spots, ..rows[3] }));
         runs.push(RootRow { speed_hz: 0.0, ..rows[0] });
         runs.push(RootRow { speed_hz: -0.0, ..rows[0] });
         assert_eq!(String::from_utf8(root_rows_block(&runs)), String::from_utf8(crate::rows_block(&runs)));

@@ -62,8 +62,8 @@ pub type OnComputed<'a> = dyn Fn(UnitId, UnitResult, Vec<u8>, u64) -> Result<(),
 
 /// Computes the units `selection` of `plan` on the current rayon pool and
 /// saves each into `store` as soon as it is done; with `resume`, a unit with
-/// a valid checkpoint is taken from it instead (its rows block checked
-/// against the checkpoint's checksum, formatted again when it differs).
+/// a valid checkpoint is taken from it instead (its rows formatted again
+/// and checked against the checkpoint's row count and checksum).
 /// Nothing is kept in memory.
 /// `progress` is called with the number of cells done so far, from any
 /// thread. Once `cancel` is set no further unit starts, and the run returns
@@ -105,8 +105,7 @@ pub fn execute_with(
         let (cells, digest) = match resume.then(|| store.load_with_digest(plan, unit)).flatten() {
             Some((checkpoint, digest)) => {
                 resumed.fetch_add(1, Ordering::Relaxed);
-                let rows = store.rows(plan, unit, &checkpoint)?;
-                (checkpoint.unit.cells.len() as u64, digest.with_rows(&rows))
+                (checkpoint.unit.cells.len() as u64, digest)
             }
             None => {
                 let result = compute_unit(map, unit)?;

@@ -517,7 +517,7 @@ fn load_units(
             }
             let global = plan.maps()[unit.map].first_unit() + unit.index;
             let (checkpoint, rows) = store
-                .load_with_rows(plan, unit)?
+                .load_with_rows(plan, unit)
                 .ok_or_else(|| SweepError::MissingUnit { dir: store.unit_dir(global), unit: global })?;
             Ok(LoadedUnit::computed(plan, unit, checkpoint.unit, rows, checkpoint.rows, parquet))
         })

@@ -1,17 +1,19 @@
-//! The checkpoint store of a run: one checkpoint and one block of roots.csv
-//! rows per finished unit, in a directory (`DIR/.partial`).
+//! The checkpoint store of a run: one checkpoint per finished unit, in a
+//! directory (`DIR/.partial`).
 //!
-//! A unit's rows are written first, then its checkpoint, whose presence
-//! marks the unit done. Both are renamed into place but not fsynced: a
-//! checkpoint lost to a power cut is recomputed, a damaged one fails its
-//! checks and is recomputed, and the rows of a resumed unit are always
-//! rewritten from its checkpoint's cells.
+//! A checkpoint's presence marks its unit done. It is renamed into place
+//! but not fsynced: a checkpoint lost to a power cut is recomputed, and a
+//! damaged one fails its checks and is recomputed. The roots.csv rows of a
+//! unit taken from its checkpoint (a resumed run, the merge of shards) are
+//! formatted again from its cells, which is about as fast as reading them
+//! back would be, and checked against the row count and checksum the
+//! checkpoint carries.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use judder_model::Branch;
-use judder_results::{Checkpoint, RootRow, UnitResult, root_rows_block};
+use judder_results::{Checkpoint, RootRow, RootRowsWriter, UnitResult};
 
 use crate::SweepError;
 use crate::plan::{Plan, UnitId};
@@ -29,28 +31,18 @@ pub const MAX_UNIT_WORK: u64 = 1 << 39;
 /// directory: shard I is `DIR/shards/I/`.
 pub const SHARDS_DIR: &str = "shards";
 
-/// What a run knows of one unit's files after writing or checking them: the
-/// XXH3-128 digests of the checkpoint file and (when the run wrote or read
-/// it) of the rows file. A later read in the same process that sees the same
-/// bytes again skips the checks ([`Store::with_verified`]): the checkpoint's
-/// shape and the formatting of its rows, not only its checksums.
+/// What a run knows of one unit's checkpoint after writing or checking it:
+/// the XXH3-128 digest of the file. A later read in the same process that
+/// sees the same bytes again skips the checks ([`Store::with_verified`]):
+/// the checkpoint's shape and the formatting of its rows, not only its
+/// checksums.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct VerifiedUnit {
     checkpoint: u128,
-    rows: Option<u128>,
 }
 
-// The XXH3-128 digest of a file's bytes (`VerifiedUnit`); of a rows block,
-// the checksum its checkpoint carries.
+// The XXH3-128 digest of a checkpoint file's bytes (`VerifiedUnit`).
 use judder_results::xxh3_128 as digest;
-
-impl VerifiedUnit {
-    /// The same, with the digest of the rows block `rows` as the unit's
-    /// rows file holds it.
-    pub fn with_rows(self, rows: &[u8]) -> Self {
-        Self { rows: Some(digest(rows)), ..self }
-    }
-}
 
 /// A directory of unit checkpoints, or the view of a sharded run's shards
 /// as one store (for the merge).
@@ -83,8 +75,7 @@ impl Store {
     }
 
     /// The stores of the `count` shards of a sharded run into `out` seen as
-    /// one: unit k is read from (and, when its rows file must be formatted
-    /// again, written to) the store of shard k mod `count`. For the merge;
+    /// one: unit k is read from the store of shard k mod `count`. For the merge;
     /// [`Self::prepare`] and [`Self::remove`] are not for a view.
     pub fn sharded(out: &Path, count: usize) -> Self {
         Self { dir: out.join(SHARDS_DIR), shards: Some(count.max(1)), verified: None }
@@ -111,11 +102,6 @@ impl Store {
         self.unit_dir(global).join(format!("unit-{global:06}.ckpt"))
     }
 
-    /// Path of the roots.csv rows of the unit with global index `global`.
-    pub fn rows_path(&self, global: usize) -> PathBuf {
-        self.unit_dir(global).join(format!("unit-{global:06}.csv"))
-    }
-
     /// Makes the store ready for a run: with `resume`, keeps what is there;
     /// otherwise a store holding checkpoints is refused unless `restart`
     /// (finished work is never thrown away by accident), and emptied.
@@ -130,9 +116,10 @@ impl Store {
         std::fs::create_dir_all(&self.dir).map_err(|e| write_error(&self.dir, e))
     }
 
-    /// Saves a finished unit: its rows block (`count` rows), then its
-    /// checkpoint with the checksums of both. Returns the digests of both
-    /// files, for [`Self::with_verified`].
+    /// Saves a finished unit: its checkpoint, with the row count `count` and
+    /// the checksum of its rows block `rows` (the roots.csv rows of
+    /// [`unit_rows`]). Returns the digest of the file, for
+    /// [`Self::with_verified`].
     pub fn save(
         &self,
         plan: &Plan,
@@ -145,11 +132,10 @@ impl Store {
         let global = map.first_unit() + unit.index;
         let dir = self.unit_dir(global);
         std::fs::create_dir_all(&dir).map_err(|e| write_error(&dir, e))?;
-        judder_io::atomic_write_unsynced(&self.rows_path(global), rows)?;
-        let rows_digest = digest(rows);
-        let bytes = Checkpoint::file_bytes(map.fingerprint(), result, rows_digest, count);
+        let rows_checksum = Checkpoint::rows_checksum_of(rows);
+        let bytes = Checkpoint::file_bytes(map.fingerprint(), result, rows_checksum, count);
         judder_io::atomic_write_unsynced(&self.checkpoint_path(global), &bytes)?;
-        Ok(VerifiedUnit { checkpoint: digest(&bytes), rows: Some(rows_digest) })
+        Ok(VerifiedUnit { checkpoint: digest(&bytes) })
     }
 
     /// The checkpoint of `unit` if it exists, is intact (its checksum), belongs
@@ -157,22 +143,21 @@ impl Store {
     /// cells, speeds, hot-spot numbers, roots in the σ region sorted by σ,
     /// rates), work counts that agree with its cells and stay below
     /// [`MAX_UNIT_WORK`], and the row count and rows-block checksum of its
-    /// cells (the checksum covers `unit` only, and merge adds up `rows` and
-    /// copies a rows file whose checksum matches); None otherwise, so that
-    /// the unit is recomputed. Never panics on a damaged file.
+    /// cells, formatted again (the checksum covers `unit` only, and merge
+    /// adds up `rows`); None otherwise, so that the unit is recomputed.
+    /// Never panics on a damaged file.
     pub fn load(&self, plan: &Plan, unit: UnitId) -> Option<Checkpoint> {
         self.load_with_digest(plan, unit).map(|(checkpoint, _)| checkpoint)
     }
 
     /// [`Self::load`] with the digest of the checkpoint file, for
-    /// [`Self::with_verified`] (add the rows file's with
-    /// [`VerifiedUnit::with_rows`]).
+    /// [`Self::with_verified`].
     pub fn load_with_digest(&self, plan: &Plan, unit: UnitId) -> Option<(Checkpoint, VerifiedUnit)> {
         let global = plan.maps()[unit.map].first_unit() + unit.index;
         let bytes =
             judder_io::read_capped(&self.checkpoint_path(global), judder_results::MAX_CHECKPOINT_BYTES)
                 .ok()?;
-        let verified = VerifiedUnit { checkpoint: digest(&bytes), rows: None };
+        let verified = VerifiedUnit { checkpoint: digest(&bytes) };
         if self.verified_unit(global, verified.checkpoint).is_some() {
             return Checkpoint::from_bytes(&bytes).map(|checkpoint| (checkpoint, verified));
         }
@@ -186,35 +171,21 @@ impl Store {
         (known.checkpoint == checkpoint).then_some(known)
     }
 
-    /// [`Self::load`] with the unit's rows block ([`Self::rows`]): the
-    /// block formatted by the checks, or (for a checkpoint verified before)
-    /// the rows file when its checksum matches. Ok(None) when the unit has
-    /// no valid checkpoint.
-    pub fn load_with_rows(
-        &self,
-        plan: &Plan,
-        unit: UnitId,
-    ) -> Result<Option<(Checkpoint, Vec<u8>)>, SweepError> {
+    /// [`Self::load`] with the unit's rows block ([`unit_rows`] of its
+    /// cells): the block the checks formatted, or for a checkpoint verified
+    /// before ([`Self::with_verified`]) the block formatted without them.
+    /// None when the unit has no valid checkpoint.
+    pub fn load_with_rows(&self, plan: &Plan, unit: UnitId) -> Option<(Checkpoint, Vec<u8>)> {
         let global = plan.maps()[unit.map].first_unit() + unit.index;
-        let Ok(bytes) =
+        let bytes =
             judder_io::read_capped(&self.checkpoint_path(global), judder_results::MAX_CHECKPOINT_BYTES)
-        else {
-            return Ok(None);
-        };
-        if let Some(known) = self.verified_unit(global, digest(&bytes)) {
-            let Some(checkpoint) = Checkpoint::from_bytes(&bytes) else {
-                return Ok(None);
-            };
-            if let Some(rows_digest) = known.rows
-                && let Ok(rows) = std::fs::read(self.rows_path(global))
-                && digest(&rows) == rows_digest
-            {
-                return Ok(Some((checkpoint, rows)));
-            }
-            let rows = self.rows(plan, unit, &checkpoint)?;
-            return Ok(Some((checkpoint, rows)));
+                .ok()?;
+        if self.verified_unit(global, digest(&bytes)).is_some() {
+            let checkpoint = Checkpoint::from_bytes(&bytes)?;
+            let (rows, _) = unit_rows(plan, unit, &checkpoint.unit);
+            return Some((checkpoint, rows));
         }
-        Ok(Self::check(plan, unit, &bytes))
+        Self::check(plan, unit, &bytes)
     }
 
     /// As [`Self::load`], returning the digest of the valid checkpoint's
@@ -224,7 +195,7 @@ impl Store {
         let bytes =
             judder_io::read_capped(&self.checkpoint_path(global), judder_results::MAX_CHECKPOINT_BYTES)
                 .ok()?;
-        Self::check(plan, unit, &bytes).map(|_| VerifiedUnit { checkpoint: digest(&bytes), rows: None })
+        Self::check(plan, unit, &bytes).map(|_| VerifiedUnit { checkpoint: digest(&bytes) })
     }
 
     /// The same store, trusting the files whose digests are
@@ -301,21 +272,6 @@ impl Store {
             .then_some((checkpoint, rows))
     }
 
-    /// The rows block of a loaded unit: the file written with it when its
-    /// checksum matches, else the block formatted again from the unit's
-    /// (verified) cells, which is then written back.
-    pub fn rows(&self, plan: &Plan, unit: UnitId, checkpoint: &Checkpoint) -> Result<Vec<u8>, SweepError> {
-        let path = self.rows_path(checkpoint.unit.index);
-        if let Ok(bytes) = std::fs::read(&path)
-            && Checkpoint::rows_checksum_of(&bytes) == checkpoint.rows_checksum
-        {
-            return Ok(bytes);
-        }
-        let (bytes, _) = unit_rows(plan, unit, &checkpoint.unit);
-        judder_io::atomic_write_unsynced(&path, &bytes)?;
-        Ok(bytes)
-    }
-
     /// Removes the store and everything in it.
     pub fn remove(&self) -> Result<(), SweepError> {
         std::fs::remove_dir_all(&self.dir).map_err(|e| write_error(&self.dir, e))
@@ -327,23 +283,31 @@ impl Store {
 /// branch by σ, largest first), and their number. A unit covers
 /// consecutive speeds, so its rows are one contiguous block of the file.
 pub fn unit_rows(plan: &Plan, unit: UnitId, result: &UnitResult) -> (Vec<u8>, u64) {
-    let rows = unit_root_rows(plan, unit, result);
-    (root_rows_block(&rows), rows.len() as u64)
+    let roots = result.cells.iter().map(|cell| cell.roots.len()).sum();
+    let mut writer = RootRowsWriter::with_rows(roots);
+    for_each_root_row(plan, unit, result, |row| writer.push(&row));
+    writer.finish()
 }
 
 /// The rows of [`unit_rows`] as structs (for roots.parquet).
 pub fn unit_root_rows(plan: &Plan, unit: UnitId, result: &UnitResult) -> Vec<RootRow> {
+    let mut rows = Vec::with_capacity(result.cells.iter().map(|cell| cell.roots.len()).sum());
+    for_each_root_row(plan, unit, result, |row| rows.push(row));
+    rows
+}
+
+/// Calls `each` with the rows of [`unit_rows`], in file order.
+fn for_each_root_row(plan: &Plan, unit: UnitId, result: &UnitResult, mut each: impl FnMut(RootRow)) {
     let def = plan.maps()[unit.map].def();
     let strips = def.hot_spots().len();
     let per_strip = result.cells.len() / strips.max(1);
-    let mut rows = Vec::with_capacity(result.cells.len() * 3);
     for j in 0..per_strip {
         for strip in 0..strips {
             let cell = &result.cells[strip * per_strip + j];
             let speed = def.speeds().at(cell.speed_index as usize);
             for branch in Branch::ALL {
                 for root in cell.roots.iter().filter(|r| r.branch == branch) {
-                    rows.push(RootRow {
+                    each(RootRow {
                         speed_hz: speed,
                         hot_spots: cell.hot_spots,
                         branch,
@@ -357,5 +321,4 @@ pub fn unit_root_rows(plan: &Plan, unit: UnitId, result: &UnitResult) -> Vec<Roo
             }
         }
     }
-    rows
 }

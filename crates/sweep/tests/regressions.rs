@@ -118,13 +118,10 @@ fn issue_10_tampered_checkpoints_are_recomputed() {
         }
     }
 
-    // An edited rows block beside an intact checkpoint is formatted again.
+    // An intact checkpoint is taken, its rows formatted again.
     let out = tempfile::tempdir().unwrap();
     let store = Store::in_dir(out.path());
     store.save(&plan, unit, &result, &rows, count).unwrap();
-    std::fs::write(store.rows_path(0), b"40.0,9,anti-phase,0.5,9.0,1.0,1.0,true\n").unwrap();
-    let checkpoint = Checkpoint::from_bytes(&std::fs::read(store.checkpoint_path(0)).unwrap()).unwrap();
-    assert!(checkpoint.intact());
     let mut options = common::options(out.path(), 2);
     options.resume = true;
     let report = run_sweep(&def, &options, &|_| {}).unwrap();
@@ -168,8 +165,8 @@ fn issue_10_results_are_verified_and_directories_locked() {
 /// checksum recomputed (it covers the unit only), was loaded; merge then
 /// added the counts up unchecked (a u64 overflow, a panic in debug builds,
 /// and counts in summary.json that disagree with roots.csv) and copied a
-/// rows file whose SHA-256 the checkpoint named. Such a checkpoint is now
-/// recomputed.
+/// rows file whose SHA-256 the checkpoint named (the store keeps no rows
+/// files since). Such a checkpoint is now recomputed.
 #[test]
 fn fuzz_checkpoint_rows_and_work_counts_are_checked() {
     use judder_results::Checkpoint;
@@ -195,7 +192,7 @@ fn fuzz_checkpoint_rows_and_work_counts_are_checked() {
         ("the row count, to u64::MAX", |c, _| c.rows = u64::MAX),
         ("the cells of the work counts", |c, _| c.unit.stats.cells += 1),
         ("a work count, to u64::MAX", |c, _| c.unit.stats.newton_iterations = u64::MAX),
-        ("the rows checksum, naming a forged rows file", |c, forged| {
+        ("the rows checksum, of forged rows", |c, forged| {
             c.rows_checksum = Checkpoint::rows_checksum_of(forged)
         }),
     ];
@@ -205,7 +202,6 @@ fn fuzz_checkpoint_rows_and_work_counts_are_checked() {
         checkpoint.checksum = Checkpoint::checksum_of(&checkpoint.unit);
         assert!(checkpoint.intact());
         std::fs::write(store.checkpoint_path(0), checkpoint.to_bytes()).unwrap();
-        std::fs::write(store.rows_path(0), forged_rows).unwrap();
         assert!(store.load(&plan, unit).is_none(), "{what} was trusted");
     }
 }

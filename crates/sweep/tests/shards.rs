@@ -17,9 +17,9 @@ use judder_sweep::{
 const SWEEP: &str = r#"{"name": "shards", "speed_hz": {"from": 39.0, "to": 44.0, "step": 0.05},
     "hot_spots": {"from": 9, "to": 11}}"#;
 
-/// Thermal rates over four units (201 speeds): the rates' intervals of 63
-/// speeds cross the units' boundaries, so shards that run different units
-/// alone must still give every speed the same rates.
+/// Thermal rates over four units (201 speeds): a unit's interval of the
+/// rates ends at the next unit's first speed, so shards that run different
+/// units alone must still give every speed the same rates.
 const THERMAL: &str = r#"{"name": "shards-thermal", "speed_hz": {"from": 39.0, "to": 49.0, "step": 0.05},
     "hot_spots": {"from": 10, "to": 10}, "rates": {"mode": "thermal", "braking_time_s": 3, "refine": 2}}"#;
 
@@ -168,6 +168,9 @@ fn units_are_dealt_round_robin_and_balanced() {
 
 #[test]
 fn a_shard_interrupted_and_resumed_merges_identically() {
+    // Four units: shard 1 of 2 runs units 1 and 3.
+    const SWEEP: &str = r#"{"name": "shards", "speed_hz": {"from": 39.0, "to": 49.0, "step": 0.05},
+        "hot_spots": {"from": 9, "to": 10}}"#;
     let reference = tempfile::tempdir().unwrap();
     unsharded(SWEEP, reference.path());
     let dir = tempfile::tempdir().unwrap();
@@ -175,7 +178,7 @@ fn a_shard_interrupted_and_resumed_merges_identically() {
     // Shard 1 "killed": a checkpoint gone and its record not complete.
     let shard = Store::shard_dir(dir.path(), 1);
     let store = Store::in_dir(&shard);
-    std::fs::remove_file(store.checkpoint_path(1)).unwrap();
+    std::fs::remove_file(store.checkpoint_path(3)).unwrap();
     let record = shard.join("shard.json");
     let text = std::fs::read_to_string(&record).unwrap().replace("\"complete\": true", "\"complete\": false");
     std::fs::write(&record, text).unwrap();

@@ -105,10 +105,9 @@ fn resumed_run_writes_the_same_files() {
     assert_eq!(read(full.path(), "roots.csv"), read(stale.path(), "roots.csv"));
 }
 
-/// The merge trusts a file of its own run only while it holds the bytes the
-/// run wrote: a rows file changed after the save is formatted again from
-/// the checkpoint (and written back), a changed checkpoint fails its
-/// checksum and the unit is not taken.
+/// The merge trusts a checkpoint of its own run only while it holds the
+/// bytes the run wrote: it gives the rows block the run formatted, and a
+/// changed checkpoint fails its checksum and the unit is not taken.
 #[test]
 fn verified_files_changed_after_the_save_are_not_trusted() {
     let def = sweep(
@@ -124,17 +123,10 @@ fn verified_files_changed_after_the_save_are_not_trusted() {
     let mut verified = vec![None; plan.unit_count()];
     verified[0] = Some(store.save(&plan, unit, &result, &rows, count).unwrap());
     let trusting = store.clone().with_verified(verified);
-    let (_, got) = trusting.load_with_rows(&plan, unit).unwrap().unwrap();
+    let (_, got) = trusting.load_with_rows(&plan, unit).unwrap();
     assert_eq!(got, rows);
-
-    let rows_path = store.rows_path(0);
-    let mut damaged = rows.clone();
-    let digit = damaged.iter().rposition(u8::is_ascii_digit).unwrap();
-    damaged[digit] = if damaged[digit] == b'1' { b'2' } else { b'1' };
-    std::fs::write(&rows_path, &damaged).unwrap();
-    let (_, got) = trusting.load_with_rows(&plan, unit).unwrap().unwrap();
-    assert_eq!(got, rows);
-    assert_eq!(std::fs::read(&rows_path).unwrap(), rows);
+    let (_, checked) = store.load_with_rows(&plan, unit).unwrap();
+    assert_eq!(checked, rows);
 
     let checkpoint_path = store.checkpoint_path(0);
     let bytes = std::fs::read(&checkpoint_path).unwrap();
@@ -142,7 +134,7 @@ fn verified_files_changed_after_the_save_are_not_trusted() {
     assert!(changed.unit.cells[0].certified);
     changed.unit.cells[0].certified = false;
     std::fs::write(&checkpoint_path, changed.to_bytes()).unwrap();
-    assert!(trusting.load_with_rows(&plan, unit).unwrap().is_none());
+    assert!(trusting.load_with_rows(&plan, unit).is_none());
 }
 
 /// Saves the checkpoint of unit 0 of `def`, as a run killed after it would.
