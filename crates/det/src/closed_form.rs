@@ -136,24 +136,29 @@ impl SideBySide {
     /// Values and derivatives of the four polynomials at the point whose
     /// powers 1, s, …, s⁶ are `powers`: (re, im) of the values, then of
     /// the derivatives, lane by lane (lanes 0..4), summed in `simd`'s
-    /// vectors by fused multiply-adds, lowest power first.
+    /// vectors by fused multiply-adds, lowest power first. The sums are
+    /// written out term by term: as loops, the powers went through memory
+    /// in pieces and were read back whole, a stall the store buffer cannot
+    /// forward.
     #[inline(always)]
-    fn at<S: pulp::Simd>(&self, simd: S, powers: &[Complex64; 7]) -> [[f64; SIDE_BY_SIDE_LANES]; 4] {
+    fn at<S: pulp::Simd>(&self, simd: S, powers: &[Packed<f64>; 7]) -> [[f64; SIDE_BY_SIDE_LANES]; 4] {
         let mut sums = [[0.0; SIDE_BY_SIDE_LANES]; 4];
+        let [p0, p1, p2, p3, p4, p5, p6] = *powers;
         // Whole vectors covering the four lanes.
         for v in 0..4_usize.div_ceil(S::F64_LANES) {
+            let value = |k: usize| S::as_simd_f64s(&self.value[k]).0[v];
+            let derivative = |k: usize| S::as_simd_f64s(&self.derivative[k]).0[v];
             let zero = simd.splat_f64s(0.0);
             let (mut re, mut im, mut dre, mut dim) = (zero, zero, zero, zero);
-            for (c, p) in self.value.iter().zip(powers) {
-                let c = S::as_simd_f64s(c).0[v];
-                re = simd.mul_add_f64s(c, simd.splat_f64s(p.re), re);
-                im = simd.mul_add_f64s(c, simd.splat_f64s(p.im), im);
+            macro_rules! terms {
+                ($sum:ident, $part:ident, $coefficient:ident: $($k:literal $p:ident),*) => {
+                    $($sum = simd.mul_add_f64s($coefficient($k), simd.splat_f64s($p.$part), $sum);)*
+                };
             }
-            for (c, p) in self.derivative.iter().zip(powers) {
-                let c = S::as_simd_f64s(c).0[v];
-                dre = simd.mul_add_f64s(c, simd.splat_f64s(p.re), dre);
-                dim = simd.mul_add_f64s(c, simd.splat_f64s(p.im), dim);
-            }
+            terms!(re, re, value: 0 p0, 1 p1, 2 p2, 3 p3, 4 p4, 5 p5, 6 p6);
+            terms!(im, im, value: 0 p0, 1 p1, 2 p2, 3 p3, 4 p4, 5 p5, 6 p6);
+            terms!(dre, re, derivative: 0 p0, 1 p1, 2 p2, 3 p3, 4 p4, 5 p5);
+            terms!(dim, im, derivative: 0 p0, 1 p1, 2 p2, 3 p3, 4 p4, 5 p5);
             for (row, sum) in sums.iter_mut().zip([re, im, dre, dim]) {
                 S::as_mut_simd_f64s(row).0[v] = sum;
             }
@@ -255,11 +260,7 @@ impl DetPolynomials {
         // function and keeps its instruction set (fused multiply-adds).
         let lanes = Lanes(pulp::Scalar);
         let s = Packed { re: s.re, im: s.im };
-        let packed_powers = lanes.powers(s);
-        let mut powers = [Complex64::default(); 7];
-        for (power, p) in powers.iter_mut().zip(&packed_powers) {
-            *power = Complex64::new(p.re, p.im);
-        }
+        let powers = lanes.powers(s);
         let [re, im, dre, dim] = self.side_by_side.at(simd, &powers);
         let mut values = [Packed { re: 0.0, im: 0.0 }; 4];
         let mut derivatives = values;
@@ -654,7 +655,8 @@ mod tests {
         let bits = |z: Complex64| [z.re.to_bits(), z.im.to_bits()];
         for (j, &s) in nodes.iter().enumerate() {
             let powers = [Complex64::new(1.0, 0.0), s, s * s, s * s * s, s * s * s * s, s.powu(5), s.powu(6)];
-            let [re, im, dre, dim] = polynomials.side_by_side.at(pulp::Scalar, &powers);
+            let packed = powers.map(|p| Packed { re: p.re, im: p.im });
+            let [re, im, dre, dim] = polynomials.side_by_side.at(pulp::Scalar, &packed);
             for (lane, polynomial) in polynomials.one_by_one.iter().enumerate() {
                 let (value, derivative) = polynomial.at(&powers);
                 assert_eq!(bits(value), bits(Complex64::new(re[lane], im[lane])), "node {j}, lane {lane}");
