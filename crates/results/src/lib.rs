@@ -79,7 +79,7 @@ pub use sweep::{
     BANDS_JSON, Band, BandStats, BandsFile, CHECKPOINT_MAGIC, CRITICAL_SPEEDS_CSV, Cell, CellRoot,
     Checkpoint, Counts, CriticalSpeedRow, GROWTH_MAP_CSV, Interval, MAX_CHECKPOINT_BYTES, NaturalModeDoc,
     PEAKS_CSV, Peak, PeakRow, RATES_CSV, RIGHTMOST, ROOTS_CSV, RateRow, RatesSpec, RootRow, RootRowsWriter,
-    RunInfo, SUMMARY_JSON, Summary, SweepInfo, UnitResult, WorkStats, root_rows_block, xxh3_128,
+    RunInfo, SUMMARY_JSON, Summary, SweepInfo, UnitResult, WorkStats, xxh3_128,
 };
 pub use table::{Row, read_csv, rows_block, write_csv, write_rows};
 pub use thermal::{

@@ -132,15 +132,6 @@ fn itoa_u32(mut n: u32, buffer: &mut [u8; 10]) -> &[u8] {
     }
 }
 
-/// `rows` as a block of roots.csv ([`RootRowsWriter`]).
-pub fn root_rows_block(rows: &[RootRow]) -> Vec<u8> {
-    let mut writer = RootRowsWriter::with_rows(rows.len());
-    for row in rows {
-        writer.push(row);
-    }
-    writer.finish().0
-}
-
 /// One row of rates.csv: α and β of the Section 2 thermal model at one
 /// grid speed (thermal-rates mode).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -826,6 +817,13 @@ mod tests {
                 });
             }
         }
+        let root_rows_block = |rows: &[RootRow]| {
+            let mut writer = RootRowsWriter::with_rows(rows.len());
+            for row in rows {
+                writer.push(row);
+            }
+            writer.finish().0
+        };
         assert_eq!(String::from_utf8(root_rows_block(&rows)), String::from_utf8(crate::rows_block(&rows)));
         // Runs of rows at one speed, as a sweep writes them (the speed's
         // text is written once per run), and -0.0 after 0.0.
