@@ -17,6 +17,7 @@ use std::os::unix::fs::MetadataExt;
 use std::os::unix::process::ExitStatusExt;
 use std::path::Path;
 use std::process::{Child, Command, ExitStatus, Output, Stdio};
+use std::sync::{Mutex, MutexGuard, PoisonError};
 use std::time::{Duration, Instant};
 
 /// The kill-and-resume sweep: 4001 speeds × 12 hot-spot numbers, 63 units,
@@ -33,6 +34,17 @@ const SWEEP_B: &str = r#"{"name": "sweep-b", "speed_hz": {"from": 10.0, "to": 10
 const SMALL: &str = r#"{"name": "small", "speed_hz": {"from": 39.0, "to": 44.0, "step": 0.05}, "hot_spots": {"from": 9, "to": 11}}"#;
 
 const POLL: Duration = Duration::from_micros(500);
+/// Held by every test here: they time signals against a running sweep's
+/// phases, and side by side on a small machine they would slow each other
+/// unevenly (a reference run measured under load, then a run alone finishing
+/// before its kill).
+static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
+
+/// Waits for the other tests of this file to finish (a panicked test's lock
+/// is taken all the same).
+fn one_at_a_time() -> MutexGuard<'static, ()> {
+    ONE_AT_A_TIME.lock().unwrap_or_else(PoisonError::into_inner)
+}
 /// No run of this file takes near this long; a watch that does is a hang.
 const HANG: Duration = Duration::from_secs(120);
 
@@ -462,6 +474,7 @@ enum Landed {
 /// temporary file and no checkpoint.
 #[test]
 fn kill_and_resume_loop_ends_with_the_reference_bytes() {
+    let _alone = one_at_a_time();
     let tmp = tempfile::tempdir().unwrap();
     let sweep = write(tmp.path(), "loop.json", LOOP);
     let reference_dir = tmp.path().join("reference");
@@ -613,6 +626,7 @@ fn kill_and_resume_loop_ends_with_the_reference_bytes() {
 /// other exits 2 naming the winner; never a mixed roots.csv. Both orders.
 #[test]
 fn two_sweeps_into_one_directory_one_wins_and_the_other_names_it() {
+    let _alone = one_at_a_time();
     let tmp = tempfile::tempdir().unwrap();
     let sweeps = [
         ("sweep-a", write(tmp.path(), "a.json", SWEEP_A)),
@@ -651,6 +665,7 @@ fn two_sweeps_into_one_directory_one_wins_and_the_other_names_it() {
 /// Tiny sweeps into one directory, 60 rounds of two at once.
 #[test]
 fn a_writer_refused_at_the_same_moment_names_the_process_holding_the_lock() {
+    let _alone = one_at_a_time();
     let tmp = tempfile::tempdir().unwrap();
     let one = write(
         tmp.path(),
@@ -714,6 +729,7 @@ fn wait_for_lock(dir: &Path, holder: &str, child: &mut Child) {
 /// change nothing.
 #[test]
 fn a_writer_excludes_plot_report_and_the_other_writers() {
+    let _alone = one_at_a_time();
     let tmp = tempfile::tempdir().unwrap();
     let sweep = write(tmp.path(), "loop.json", LOOP);
     let small = write(tmp.path(), "small.json", SMALL);
@@ -767,6 +783,7 @@ fn a_writer_excludes_plot_report_and_the_other_writers() {
 /// ends with the bytes of a clean run.
 #[test]
 fn an_injected_write_error_exits_1_and_resume_recovers() {
+    let _alone = one_at_a_time();
     let tmp = tempfile::tempdir().unwrap();
     let sweep = write(tmp.path(), "small.json", SMALL);
     let clean = tmp.path().join("clean");
@@ -837,6 +854,7 @@ fn an_injected_write_error_exits_1_and_resume_recovers() {
 /// new sweep.
 #[test]
 fn issue_10_killed_after_roots_csv_into_another_sweeps_directory_is_refused() {
+    let _alone = one_at_a_time();
     let tmp = tempfile::tempdir().unwrap();
     let a = write(tmp.path(), "a.json", SWEEP_A);
     let b = write(tmp.path(), "b.json", SWEEP_B);
@@ -897,6 +915,7 @@ fn issue_10_killed_after_roots_csv_into_another_sweeps_directory_is_refused() {
 /// SIGINT.
 #[test]
 fn issue_10_orphan_temporary_files_are_removed_by_the_next_run() {
+    let _alone = one_at_a_time();
     let tmp = tempfile::tempdir().unwrap();
     let sweep = write(tmp.path(), "b.json", SWEEP_B);
     let dir = tmp.path().join("out");
@@ -941,6 +960,7 @@ fn issue_10_orphan_temporary_files_are_removed_by_the_next_run() {
 /// writer removes them from the directories it writes.
 #[test]
 fn every_writer_removes_the_temporary_files_of_killed_runs() {
+    let _alone = one_at_a_time();
     let tmp = tempfile::tempdir().unwrap();
     let small = write(tmp.path(), "small.json", SMALL);
     let dir = tmp.path().join("out");
