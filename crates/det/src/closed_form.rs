@@ -22,13 +22,17 @@
 //! products for the values and four for the derivatives, and a few complex
 //! products. The thermal factors tᵢ, tₒ stay factored: near a thermal root
 //! they are small differences, and expanding them would lose those digits.
+//! Only the argument-principle integrand, on contours kept away from every
+//! root, multiplies the form out in ê ([`DelayQuadratic`]: three
+//! polynomials of degrees 6 to 8 and a quadratic in ê, about a third fewer
+//! operations per node).
 
 use std::f64::consts::TAU;
 
 use judder_model::{MechanicalParams, ThermalRates};
 use num_complex::Complex64;
 
-use crate::contour::SEGMENT_NODES;
+use crate::contour::{SEGMENT_ABSCISSAE, SEGMENT_NODES};
 
 /// The instruction set pulp dispatches to, detected once: a single
 /// evaluation, a segment's kernel and its rule sums are short enough for
@@ -167,14 +171,71 @@ impl SideBySide {
     }
 }
 
+/// det A/c² = u²·Δ + u·ê·C₁ + ê²·C₂, the closed form multiplied out in the
+/// scaled delay factor ê (u = 1/c), with
+/// C₁ = Aᵢ + Aₒ − Δ·(Pᵢ + Pₒ) (degree 7) and
+/// C₂ = Δ·Pᵢ·Pₒ − Aₒ·Pᵢ − Aᵢ·Pₒ + B (degree 8), real coefficients in s,
+/// lowest power first (Δ is [`DetPolynomials::one_by_one`]'s). Fewer
+/// operations per point than the factored form, but near a thermal root,
+/// where tᵢ and tₒ are small, its terms cancel: relative error ~ε/|t|²
+/// instead of ~ε/|t|. So it serves the argument-principle integrand only,
+/// on contours the near-root bound keeps away from every root (there it
+/// agrees with the factored form to ~1e-14); roots are polished on the
+/// factored form.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct DelayQuadratic {
+    c1: [f64; 8],
+    dc1: [f64; 7],
+    c2: [f64; 9],
+    dc2: [f64; 8],
+}
+
+impl DelayQuadratic {
+    /// From Δ, Aᵢ, Aₒ, B (in s) and Pᵢ, Pₒ = p[0] + p[1]·s.
+    fn new([delta, a_i, a_o, b]: &[WithDerivative; 4], p_inner: [f64; 2], p_outer: [f64; 2]) -> Self {
+        // Σ of products of coefficient lists, lowest power first.
+        fn times(a: &[f64], b: &[f64], out: &mut [f64], sign: f64) {
+            for (i, x) in a.iter().enumerate() {
+                for (j, y) in b.iter().enumerate() {
+                    out[i + j] += sign * (x * y);
+                }
+            }
+        }
+        let p_sum = [p_inner[0] + p_outer[0], p_inner[1] + p_outer[1]];
+        let mut c1 = [0.0; 8];
+        times(&a_i.value, &[1.0], &mut c1, 1.0);
+        times(&a_o.value, &[1.0], &mut c1, 1.0);
+        times(&delta.value, &p_sum, &mut c1, -1.0);
+        let mut p_product = [0.0; 3];
+        times(&p_inner, &p_outer, &mut p_product, 1.0);
+        let mut c2 = [0.0; 9];
+        times(&delta.value, &p_product, &mut c2, 1.0);
+        times(&a_o.value, &p_inner, &mut c2, -1.0);
+        times(&a_i.value, &p_outer, &mut c2, -1.0);
+        times(&b.value, &[1.0], &mut c2, 1.0);
+        let derivative = |c: &[f64], d: &mut [f64]| {
+            for (k, d) in d.iter_mut().enumerate() {
+                *d = (k + 1) as f64 * c[k + 1];
+            }
+        };
+        let (mut dc1, mut dc2) = ([0.0; 7], [0.0; 8]);
+        derivative(&c1, &mut dc1);
+        derivative(&c2, &mut dc2);
+        Self { c1, dc1, c2, dc2 }
+    }
+}
+
 /// The polynomials of det A for one operating point (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct DetPolynomials {
     /// Δ, Aᵢ, Aₒ and B side by side, for [`Self::at`].
     side_by_side: SideBySide,
-    /// Δ, Aᵢ, Aₒ and B one by one, for the nodes of a segment together
-    /// ([`Self::log_derivatives_at`]) and [`Self::face_ratio`].
+    /// Δ, Aᵢ, Aₒ and B one by one, for [`Self::face_ratio`] (and Δ for
+    /// the nodes of a segment together).
     one_by_one: [WithDerivative; 4],
+    /// det A/c² multiplied out in ê, for the nodes of a segment together
+    /// ([`Self::log_derivatives_at`]).
+    in_delay: DelayQuadratic,
     /// X (values only: the face ratio needs no derivative).
     x_cross: Sextic,
     /// Pᵢ = p_inner[0] + p_inner[1]·s.
@@ -220,29 +281,36 @@ impl DetPolynomials {
         let q_io = combine(&[(1.0, &adj12), (-1.0, &adj13), (-1.0, &adj23), (1.0, &adj33)]);
         let x_cross = combine(&[(av, &product(&product(&k_inner, &k_outer)[..3], &q_io[..5]))]);
         let polynomials = [delta, a_inner, a_outer, b_poly].map(|in_p| WithDerivative::in_s(&in_p, omega));
+        let p_inner = [1.0 + av * m.ki, av * m.ci * omega];
+        let p_outer = [1.0 + av * m.ko, av * m.co * omega];
         Self {
             side_by_side: SideBySide::new(&polynomials),
             one_by_one: polynomials,
+            in_delay: DelayQuadratic::new(&polynomials, p_inner, p_outer),
             x_cross: WithDerivative::in_s(&x_cross, omega).value,
-            p_inner: [1.0 + av * m.ki, av * m.ci * omega],
-            p_outer: [1.0 + av * m.ko, av * m.co * omega],
+            p_inner,
+            p_outer,
         }
     }
 
     /// The same point with Δ, Aᵢ, Aₒ, B replaced by `polynomials`.
     #[cfg(test)]
     fn with_polynomials(self, polynomials: &[WithDerivative; 4]) -> Self {
-        Self { side_by_side: SideBySide::new(polynomials), one_by_one: *polynomials, ..self }
+        Self {
+            side_by_side: SideBySide::new(polynomials),
+            one_by_one: *polynomials,
+            in_delay: DelayQuadratic::new(polynomials, self.p_inner, self.p_outer),
+            ..self
+        }
     }
 
     /// det A/c² and its derivative d/ds (c held constant) at s, given the
     /// scaled delay factor ê = βe^{−2πs}/c and u = 1/c. The four
     /// polynomials are summed side by side in vectors of the CPU's widest
     /// kind (pulp's dispatch), each in the order of one-by-one sums, and
-    /// the rest is [`Lanes`]' arithmetic on one lane: the same operations,
-    /// fused multiply-adds included, as [`Self::log_derivatives_at`], so
-    /// the bits are the same on every machine and those of the segment
-    /// kernel.
+    /// the rest is [`Lanes`]' arithmetic on one lane, fused multiply-adds
+    /// included (correctly rounded on every instruction set), so the bits
+    /// are the same on every machine.
     pub(crate) fn at(&self, s: Complex64, e: Complex64, u: f64) -> (Complex64, Complex64) {
         ARCH.dispatch(PointKernel { polynomials: self, s, e, u })
     }
@@ -340,7 +408,66 @@ pub(crate) struct SegmentPoints {
     u: [f64; PADDED_NODES],
 }
 
+/// The signed abscissae of a segment's nodes on [−1, 1] in node order
+/// ([`crate::contour::segment_nodes`]: 0, then −x_j, +x_j), the padding 0
+/// (node 0 again).
+const NODE_ABSCISSAE: [f64; PADDED_NODES] = {
+    let mut x = [0.0; PADDED_NODES];
+    let mut j = 0;
+    while j < SEGMENT_ABSCISSAE.len() {
+        x[1 + 2 * j] = -SEGMENT_ABSCISSAE[j];
+        x[2 + 2 * j] = SEGMENT_ABSCISSAE[j];
+        j += 1;
+    }
+    x
+};
+
+/// The rotations e^{2πi·h·x} of the nodes of a segment of constant σ and
+/// half-length h in Im s, in node order for a segment traversed upwards
+/// (the phase −2π·Im z of the delay factor at mid ∓ h·x_j turns by
+/// ±2π·h·x_j), the padding 1.
+#[derive(Clone, Copy)]
+pub(crate) struct NodeRotations(Planes);
+
+impl NodeRotations {
+    /// From e^{2πi·h·x_j} for each abscissa x_j of the rule.
+    pub(crate) fn new(turns: &[Complex64; SEGMENT_ABSCISSAE.len()]) -> Self {
+        let mut planes = Planes { re: [1.0; PADDED_NODES], im: [0.0; PADDED_NODES] };
+        for (j, turn) in turns.iter().enumerate() {
+            (planes.re[1 + 2 * j], planes.im[1 + 2 * j]) = (turn.re, turn.im);
+            (planes.re[2 + 2 * j], planes.im[2 + 2 * j]) = (turn.re, -turn.im);
+        }
+        Self(planes)
+    }
+}
+
 impl SegmentPoints {
+    /// The nodes of the segment of constant σ with midpoint `mid` and
+    /// half-length `half_im` in Im s (negative: traversed downwards), all
+    /// with u, and ê = `centre`·rotation (conjugated downwards): plain
+    /// loops over the planes, with the bits of the nodes one by one.
+    pub(crate) fn turned(
+        mid: Complex64,
+        half_im: f64,
+        centre: Complex64,
+        u: f64,
+        rotations: &NodeRotations,
+    ) -> Self {
+        let direction = if half_im > 0.0 { 1.0 } else { -1.0 };
+        let mut points = Self {
+            s: Planes { re: [mid.re; PADDED_NODES], im: [0.0; PADDED_NODES] },
+            e: Planes::zero(),
+            u: [u; PADDED_NODES],
+        };
+        for k in 0..PADDED_NODES {
+            points.s.im[k] = mid.im + half_im * NODE_ABSCISSAE[k];
+            let (turn_re, turn_im) = (rotations.0.re[k], direction * rotations.0.im[k]);
+            points.e.re[k] = centre.re * turn_re - centre.im * turn_im;
+            points.e.im[k] = centre.re * turn_im + centre.im * turn_re;
+        }
+        points
+    }
+
     /// The points s = `nodes`, with ê = 0 and u = 1 until [`Self::set_delay`].
     pub(crate) fn new(nodes: &[Complex64; SEGMENT_NODES]) -> Self {
         Self { s: Planes::padded(nodes), e: Planes::zero(), u: [1.0; PADDED_NODES] }
@@ -364,11 +491,13 @@ impl SegmentPoints {
 
 impl DetPolynomials {
     /// (det A)'/det A at the nodes of one quadrature segment, infinite
-    /// where det A is exactly zero. The nodes go through packed vectors of
-    /// whatever width the CPU offers (pulp's run-time dispatch), but each
-    /// lane does [`Self::at`]'s operations in its order, with the same
-    /// fused multiply-adds (correctly rounded on every instruction set), so
-    /// the bits are those of the one-by-one evaluation on every machine.
+    /// where det A is exactly zero, from the form multiplied out in ê
+    /// ([`DelayQuadratic`]; equal to [`Self::at`]'s to round-off away from
+    /// the roots). The nodes go through packed vectors of whatever width
+    /// the CPU offers (pulp's run-time dispatch), each lane with the same
+    /// operations in the same order and the same fused multiply-adds
+    /// (correctly rounded on every instruction set), so the bits are the
+    /// same on every machine.
     pub(crate) fn log_derivatives_at(
         &self,
         points: &mut SegmentPoints,
@@ -497,7 +626,7 @@ impl<S: pulp::Simd> Lanes<S> {
     /// Σ cₖ·powersₖ, as [`WithDerivative::at`] sums it (fused
     /// multiply-adds, lowest power first).
     #[inline(always)]
-    fn dot(self, coefficients: &[f64], powers: &[Packed<S::f64s>; 7]) -> Packed<S::f64s> {
+    fn dot(self, coefficients: &[f64], powers: &[Packed<S::f64s>]) -> Packed<S::f64s> {
         let simd = self.0;
         let (mut re, mut im) = (self.splat(0.0), self.splat(0.0));
         for (c, p) in coefficients.iter().zip(powers) {
@@ -516,6 +645,56 @@ impl<S: pulp::Simd> Lanes<S> {
         let s4 = self.mul(s2, s2);
         let one = Packed { re: self.splat(1.0), im: self.splat(0.0) };
         [one, s, s2, s3, s4, self.mul(s4, s), self.mul(s3, s3)]
+    }
+
+    /// 1, s, …, s⁸.
+    #[inline(always)]
+    fn powers_to_eight(self, s: Packed<S::f64s>) -> [Packed<S::f64s>; 9] {
+        let s2 = self.mul(s, s);
+        let s3 = self.mul(s2, s);
+        let s4 = self.mul(s2, s2);
+        let one = Packed { re: self.splat(1.0), im: self.splat(0.0) };
+        [one, s, s2, s3, s4, self.mul(s4, s), self.mul(s3, s3), self.mul(s4, s3), self.mul(s4, s4)]
+    }
+
+    /// det A/c² and its derivative d/ds (c held constant, dê/ds = −2πê)
+    /// from [`DelayQuadratic`]: u²·Δ + u·ê·C₁ + ê²·C₂ and
+    /// u²·Δ' + u·ê·(C₁' − 2πC₁) + ê²·(C₂' − 4πC₂), given the values and
+    /// derivatives of Δ, C₁, C₂ at s.
+    #[inline(always)]
+    fn det_in_delay(
+        self,
+        e: Packed<S::f64s>,
+        u: S::f64s,
+        [delta, c1, c2]: [Packed<S::f64s>; 3],
+        [ddelta, dc1, dc2]: [Packed<S::f64s>; 3],
+    ) -> (Packed<S::f64s>, Packed<S::f64s>) {
+        // Methods, not closures: they inline and keep the instruction set.
+        let u2 = self.0.mul_f64s(u, u);
+        let ue = self.scale_lanes(e, u);
+        let e2 = self.mul(e, e);
+        let f = self.add(self.add(self.scale_lanes(delta, u2), self.mul(ue, c1)), self.mul(e2, c2));
+        let df = self.add(
+            self.add(self.scale_lanes(ddelta, u2), self.mul(ue, self.sub_times(dc1, TAU, c1))),
+            self.mul(e2, self.sub_times(dc2, 2.0 * TAU, c2)),
+        );
+        (f, df)
+    }
+
+    /// a·x for a real x per lane.
+    #[inline(always)]
+    fn scale_lanes(self, a: Packed<S::f64s>, x: S::f64s) -> Packed<S::f64s> {
+        Packed { re: self.0.mul_f64s(a.re, x), im: self.0.mul_f64s(a.im, x) }
+    }
+
+    /// d − k·c for real k, each part one fused multiply-add.
+    #[inline(always)]
+    fn sub_times(self, d: Packed<S::f64s>, k: f64, c: Packed<S::f64s>) -> Packed<S::f64s> {
+        let k = self.splat(k);
+        Packed {
+            re: self.0.negate_mul_add_f64s(k, c.re, d.re),
+            im: self.0.negate_mul_add_f64s(k, c.im, d.im),
+        }
     }
 
     /// det A/c² and its derivative (see the module docs) at s, given ê,
@@ -581,23 +760,21 @@ impl pulp::WithSimd for &mut SegmentKernel<'_> {
         for k in 0..SEGMENT_NODES.div_ceil(S::F64_LANES) {
             let s = Packed { re: s_re[k], im: s_im[k] };
             let e = Packed { re: e_re[k], im: e_im[k] };
-            let powers = lanes.powers(s);
-            // Plain calls, no closures: everything inlines into the
-            // dispatched function and keeps its instruction set.
-            let [delta, a_i, a_o, b] = &poly.one_by_one;
+            let powers = lanes.powers_to_eight(s);
+            // Plain calls: everything inlines into the dispatched function
+            // and keeps its instruction set.
+            let (delta, quadratic) = (&poly.one_by_one[0], &poly.in_delay);
             let values = [
                 lanes.dot(&delta.value, &powers),
-                lanes.dot(&a_i.value, &powers),
-                lanes.dot(&a_o.value, &powers),
-                lanes.dot(&b.value, &powers),
+                lanes.dot(&quadratic.c1, &powers),
+                lanes.dot(&quadratic.c2, &powers),
             ];
             let derivatives = [
                 lanes.dot(&delta.derivative, &powers),
-                lanes.dot(&a_i.derivative, &powers),
-                lanes.dot(&a_o.derivative, &powers),
-                lanes.dot(&b.derivative, &powers),
+                lanes.dot(&quadratic.dc1, &powers),
+                lanes.dot(&quadratic.dc2, &powers),
             ];
-            let (f, df) = lanes.det(poly, s, e, u[k], values, derivatives);
+            let (f, df) = lanes.det_in_delay(e, u[k], values, derivatives);
             let ratio = lanes.div(df, f);
             // f'/f is ∞ + 0i at an exact zero (as `log_ratio`), not NaN.
             let zero = simd
@@ -632,18 +809,36 @@ mod tests {
         (polynomials, nodes, points)
     }
 
+    /// The segment kernel's form multiplied out in ê agrees with the
+    /// factored form of a single evaluation to round-off on a segment
+    /// away from the roots (both sides of σ = ln β/2π), and as the
+    /// coefficients say: Δ, C₁, C₂ against Δ·tᵢ·tₒ expanded by hand.
     #[test]
-    fn packed_lanes_give_the_bits_of_single_evaluations() {
+    fn packed_lanes_agree_with_single_evaluations() {
         let (polynomials, nodes, mut points) = segment();
         let mut packed = [Complex64::default(); SEGMENT_NODES];
         polynomials.log_derivatives_at(&mut points, &mut packed);
+        let mut worst: f64 = 0.0;
         for (j, value) in packed.iter().enumerate() {
             let e = Complex64::new(points.e.re[j], points.e.im[j]);
             let (f, df) = polynomials.at(nodes[j], e, points.u[j]);
             let single = df / f;
-            assert_eq!(value.re.to_bits(), single.re.to_bits(), "node {j}");
-            assert_eq!(value.im.to_bits(), single.im.to_bits(), "node {j}");
+            worst = worst.max((value - single).norm() / single.norm());
         }
+        // Relative to 1 + |f'/f|² (see `DelayQuadratic`): the segment passes
+        // within ~0.1 of a thermal root.
+        assert!(worst <= 1e-13, "largest relative difference {worst:e}");
+        // C₁ and C₂ from their definitions at one point.
+        let s = Complex64::new(0.03, 7.4);
+        let value =
+            |c: &[f64]| -> Complex64 { c.iter().rev().fold(Complex64::default(), |acc, &c| acc * s + c) };
+        let [delta, a_i, a_o, b] = polynomials.one_by_one.map(|p| value(&p.value));
+        let p_i = polynomials.p_inner[0] + s * polynomials.p_inner[1];
+        let p_o = polynomials.p_outer[0] + s * polynomials.p_outer[1];
+        let (c1, c2) = (value(&polynomials.in_delay.c1), value(&polynomials.in_delay.c2));
+        let size = delta.norm() * (1.0 + p_i.norm()) * (1.0 + p_o.norm());
+        assert!((c1 - (a_i + a_o - delta * (p_i + p_o))).norm() <= 1e-14 * size);
+        assert!((c2 - (delta * p_i * p_o - a_o * p_i - a_i * p_o + b)).norm() <= 1e-14 * size);
     }
 
     /// The four polynomials summed side by side give the bits of each

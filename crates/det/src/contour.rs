@@ -270,40 +270,71 @@ const SUM_WEIGHTS: [[[f64; 4]; GROUPS]; RULE_SUMS] = {
 /// of the Kronrod-minus-Gauss difference, n < ERROR_MOMENTS.
 const RULE_SUMS: usize = 2 * ERROR_MOMENTS;
 
-/// The sums Fₙ = Σ w·xⁿ·f of a segment's values `values`
-/// ([`SUM_WEIGHTS`]), Kronrod then difference.
+/// Multiplies the values f'/f of a freshly sampled segment by the
+/// quadrature's factor `jacobian` = (dz/dx)/(2πi), in place, and returns
+/// their sums Fₙ = Σ w·xⁿ·f ([`SUM_WEIGHTS`]), Kronrod then difference; or
+/// None, the values untouched, when one of them is not finite or exceeds
+/// `bound_squared` in squared modulus.
 ///
-/// Each sum is taken in four lanes (the re and im parts of the
+/// One pass over the values, in the registers: each group of two nodes is
+/// checked, scaled (the bits of `value * jacobian`), stored back and
+/// summed. Each sum is taken in four lanes (the re and im parts of the
 /// even-numbered nodes, then of the odd-numbered ones), node after node,
 /// and the lanes are added last: a fixed order, so the vectors of whatever
 /// width the CPU offers (pulp's dispatch) give the same bits.
-fn rule_sums(values: &[Complex64; NODES]) -> [Complex64; RULE_SUMS] {
-    let mut kernel = RuleSumsKernel { parts: [[0.0; 4]; GROUPS], lanes: [[0.0; 4]; RULE_SUMS] };
-    for (i, value) in values.iter().enumerate() {
-        let (group, lane) = (i / 2, 2 * (i % 2));
-        kernel.parts[group][lane] = value.re;
-        kernel.parts[group][lane + 1] = value.im;
-    }
+fn scaled_rule_sums(
+    values: &mut [Complex64; NODES],
+    jacobian: Complex64,
+    bound_squared: f64,
+) -> Option<[Complex64; RULE_SUMS]> {
+    let mut kernel = RuleSumsKernel { values, jacobian, bound_squared, lanes: None };
     crate::closed_form::ARCH.dispatch(&mut kernel);
-    kernel.lanes.map(|lanes| Complex64::new(lanes[0] + lanes[2], lanes[1] + lanes[3]))
+    kernel.lanes.map(|lanes| lanes.map(|lanes| Complex64::new(lanes[0] + lanes[2], lanes[1] + lanes[3])))
 }
 
-/// Inputs and lane sums of [`rule_sums`].
-struct RuleSumsKernel {
-    parts: [[f64; 4]; GROUPS],
-    lanes: [[f64; 4]; RULE_SUMS],
+/// Inputs and lane sums of [`scaled_rule_sums`].
+struct RuleSumsKernel<'a> {
+    values: &'a mut [Complex64; NODES],
+    jacobian: Complex64,
+    bound_squared: f64,
+    lanes: Option<[[f64; 4]; RULE_SUMS]>,
 }
 
-impl pulp::WithSimd for &mut RuleSumsKernel {
+impl pulp::WithSimd for &mut RuleSumsKernel<'_> {
     type Output = ();
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _simd: S) {
+        let values = &mut *self.values;
+        // The parts side by side, the last group zero-padded.
+        let parts: [[f64; 4]; GROUPS] = std::array::from_fn(|group| {
+            let first = values[2 * group];
+            let second = values.get(2 * group + 1).copied().unwrap_or_default();
+            [first.re, first.im, second.re, second.im]
+        });
+        // NaN fails the comparison too.
+        let bound_squared = self.bound_squared;
+        let within = parts.iter().all(|p| {
+            (p[0] * p[0] + p[1] * p[1] <= bound_squared) & (p[2] * p[2] + p[3] * p[3] <= bound_squared)
+        });
+        if !within {
+            return;
+        }
+        let (jr, ji) = (self.jacobian.re, self.jacobian.im);
         // Lanes in locals, whole groups at a time: the compiler keeps each
         // row in one vector register.
         let mut lanes = [[0.0; 4]; RULE_SUMS];
-        for group in 0..GROUPS {
-            let parts = self.parts[group];
+        for (group, p) in parts.iter().enumerate() {
+            let scaled =
+                [p[0] * jr - p[1] * ji, p[0] * ji + p[1] * jr, p[2] * jr - p[3] * ji, p[2] * ji + p[3] * jr];
+            values[2 * group] = Complex64::new(scaled[0], scaled[1]);
+            let parts = match values.get_mut(2 * group + 1) {
+                Some(second) => {
+                    *second = Complex64::new(scaled[2], scaled[3]);
+                    scaled
+                }
+                None => [scaled[0], scaled[1], 0.0, 0.0],
+            };
             for row in 0..RULE_SUMS {
                 let (sum, weights) = (lanes[row], SUM_WEIGHTS[row][group]);
                 lanes[row] = [
@@ -314,7 +345,7 @@ impl pulp::WithSimd for &mut RuleSumsKernel {
                 ];
             }
         }
-        self.lanes = lanes;
+        self.lanes = Some(lanes);
     }
 }
 
@@ -328,7 +359,7 @@ struct SegmentSamples {
     /// Bisections of the edge that gave this segment (0: the whole edge).
     depth: u32,
     values: [Complex64; NODES],
-    /// [`rule_sums`] of `values`, which do not depend on the contour: a
+    /// [`scaled_rule_sums`] of `values`, which do not depend on the contour: a
     /// neighbour reusing the segment only moves them to its own centre.
     sums: [Complex64; RULE_SUMS],
 }
@@ -370,18 +401,18 @@ impl SegmentSamples {
         (RULE.wgk[j], gauss)
     }
 
-    /// Kronrod moments k = 0..ERROR_MOMENTS in the normalisation (c, ρ) and
+    /// Kronrod moments k = 0..ERROR_MOMENTS in the normalisation (c, ρ),
+    /// given c and 1/ρ (`inv_scale`, computed once per contour), and
     /// the error estimate of the segment (see [`integrate`]).
     ///
     /// On the segment ζ = ζ_m + η·x with ζ_m the normalised midpoint and η
     /// the normalised half-length, so Σ w·f·ζᵏ = Σₙ C(k, n)·ζ_mᵏ⁻ⁿ·ηⁿ·Fₙ
-    /// with the real-weighted sums Fₙ = Σ w·xⁿ·f ([`rule_sums`]), taken
+    /// with the real-weighted sums Fₙ = Σ w·xⁿ·f ([`scaled_rule_sums`]), taken
     /// once when the segment is sampled: they do not depend on the centre,
     /// so a neighbour reusing the segment pays only for this step.
-    fn leading_moments(&self, center: Complex64, scale: f64) -> ([Complex64; ERROR_MOMENTS], f64) {
+    fn leading_moments(&self, center: Complex64, inv_scale: f64) -> ([Complex64; ERROR_MOMENTS], f64) {
         // Fₙ of the Kronrod rule and of the Kronrod-minus-Gauss difference.
         let (kronrod_sums, difference_sums) = self.sums.split_at(ERROR_MOMENTS);
-        let inv_scale = 1.0 / scale;
         let zeta_mid = (0.5 * (self.a + self.b) - center) * inv_scale;
         let eta = 0.5 * (self.b - self.a) * inv_scale;
         let from_sums = |f: &[Complex64]| {
@@ -643,11 +674,12 @@ pub fn integrate_sharing<F: LogDerivative + ?Sized>(
 ) -> Result<(ContourIntegrals, Vec<EdgeQuadrature>), ContourFailure> {
     let center = contour.center();
     let scale = 0.5 * contour.width().max(contour.height());
+    let inv_scale = 1.0 / scale;
     let bound = options.near_root_ratio / contour.width().min(contour.height());
     let corners = contour.corners();
     let perimeter = 2.0 * (contour.width() + contour.height());
     let accept = |seg: &SegmentSamples| {
-        let (moments, e) = seg.leading_moments(center, scale);
+        let (moments, e) = seg.leading_moments(center, inv_scale);
         (e <= options.tolerance * length(seg.b - seg.a) / perimeter).then_some((moments, e))
     };
     let ContourReuse { mut shared, layouts, storage } = reuse;
@@ -816,23 +848,21 @@ fn sample_segment<F: LogDerivative + ?Sized>(
     let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
     f.segment_log_derivatives(mid, half, &mut seg.values);
     *evaluations += NODES;
-    // One comparison per node in the common case: NaN and ∞ fail it too,
-    // and the refusal then names the first offending node.
-    if !seg.values.iter().all(|l| l.norm_sqr() <= bound_squared) {
-        for (l, node) in seg.values.iter().zip(segment_nodes(mid, half)) {
-            if !(l.re.is_finite() && l.im.is_finite()) {
-                return Err((node, l.re.is_infinite() || l.im.is_infinite()));
-            }
-            if l.norm_sqr() > bound_squared {
-                return Err((node, true));
-            }
-        }
+    if let Some(sums) = scaled_rule_sums(&mut seg.values, jacobian, bound_squared) {
+        seg.sums = sums;
+        return Ok(());
     }
-    for value in &mut seg.values {
-        *value *= jacobian;
-    }
-    seg.sums = rule_sums(&seg.values);
-    Ok(())
+    // The refusal names the first offending node (the kernel compared
+    // these same squared moduli).
+    let nodes = segment_nodes(mid, half);
+    let (l, node) = seg
+        .values
+        .iter()
+        .zip(nodes)
+        .find(|(l, _)| l.norm_sqr().is_nan() || l.norm_sqr() > bound_squared)
+        .unwrap_or((&seg.values[0], mid));
+    let finite = l.re.is_finite() && l.im.is_finite();
+    Err((node, finite || l.re.is_infinite() || l.im.is_infinite()))
 }
 
 #[cfg(test)]
@@ -903,7 +933,7 @@ mod tests {
         ] {
             let mut seg = SegmentSamples::unsampled((a, b, 0));
             sample_segment(&f, &mut seg, 1e9, &mut 0).unwrap();
-            let (fast, _) = seg.leading_moments(center, scale);
+            let (fast, _) = seg.leading_moments(center, 1.0 / scale);
             let mut direct = [Complex64::default(); MAX_MOMENT + 1];
             seg.add_moments(center, scale, ERROR_MOMENTS - 1, &mut direct);
             for k in 0..ERROR_MOMENTS {
@@ -911,6 +941,36 @@ mod tests {
                 assert!((fast[k] - direct[k]).norm() <= 1e-15 * size, "{a} → {b}, moment {k}");
             }
         }
+    }
+
+    /// The one-pass kernel scales every value exactly as `value * jacobian`
+    /// and sums as the rule's weights say; a value beyond the bound or not
+    /// finite leaves every value untouched and gives no sums.
+    #[test]
+    fn scaled_rule_sums_scale_exactly_and_refuse_untouched() {
+        let values: [Complex64; NODES] =
+            std::array::from_fn(|i| Complex64::new(0.3 * i as f64 - 1.7, 1.1 / (1.0 + i as f64)));
+        let jacobian = Complex64::new(-0.013, 0.071);
+        let mut scaled = values;
+        let sums = scaled_rule_sums(&mut scaled, jacobian, 1e6).expect("every value within the bound");
+        for (got, value) in scaled.iter().zip(&values) {
+            assert_eq!(*got, value * jacobian);
+        }
+        for (row, sum) in sums.iter().enumerate() {
+            let direct: Complex64 =
+                (0..NODES).map(|i| scaled[i] * SUM_WEIGHTS[row][i / 2][2 * (i % 2)]).sum();
+            assert!((sum - direct).norm() <= 1e-15, "row {row}: {sum} vs {direct}");
+        }
+        let largest = values.iter().map(|v| v.norm_sqr()).fold(0.0, f64::max);
+        for (node, bad) in [(14, Complex64::new(f64::NAN, 0.0)), (3, Complex64::new(0.0, f64::INFINITY))] {
+            let mut refused = values;
+            refused[node] = bad;
+            assert_eq!(scaled_rule_sums(&mut refused, jacobian, 1e6), None);
+            assert_eq!(refused[..node], values[..node]);
+        }
+        let mut beyond = values;
+        assert_eq!(scaled_rule_sums(&mut beyond, jacobian, 0.999 * largest), None);
+        assert_eq!(beyond, values);
     }
 
     fn coarsened(depths: &[u32]) -> Vec<u32> {
@@ -945,7 +1005,7 @@ mod tests {
         // A root just right of the edge forces bisections near its middle.
         let f = Poly(vec![Complex64::new(0.52, 0.1)]);
         let accept = |seg: &SegmentSamples| {
-            let (moments, e) = seg.leading_moments(Complex64::default(), 0.5);
+            let (moments, e) = seg.leading_moments(Complex64::default(), 2.0);
             (e <= 1e-9 * (seg.b - seg.a).norm()).then_some((moments, e))
         };
         let (quadrature, _) = integrate_edge(

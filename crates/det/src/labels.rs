@@ -67,9 +67,9 @@ impl Look {
         let m = matrix.params();
         let p = s * matrix.omega();
         let av = matrix.rates().alpha * m.v;
-        let coupling = av * modulus(p * m.ci + m.ki).max(modulus(p * m.co + m.ko));
+        let coupling = av * larger_modulus(p * m.ci + m.ki, p * m.co + m.ko);
         let (di, d_o) = matrix.thermal_loop_factors(s);
-        Self { coupling, loop_factor: modulus(di).min(modulus(d_o)) }
+        Self { coupling, loop_factor: smaller_modulus(di, d_o) }
     }
 
     /// Whether the family is plain: coupling at most `weak`, and the loop
@@ -79,10 +79,31 @@ impl Look {
     }
 }
 
-/// The thermal label of a root by the phase ∠(u_o/u_i) of its face
-/// expansions, degrees.
-fn by_phase(face_phase_deg: f64) -> Branch {
-    if face_phase_deg.abs() > 90.0 { Branch::AntiPhase } else { Branch::InPhase }
+/// max(|a|, |b|) with one square root: the square root is monotonic and
+/// correctly rounded, so this is [`modulus`] of the larger exactly.
+fn larger_modulus(a: Complex64, b: Complex64) -> f64 {
+    let square = a.norm_sqr().max(b.norm_sqr());
+    if square.is_normal() { square.sqrt() } else { modulus(a).max(modulus(b)) }
+}
+
+/// min(|a|, |b|), as [`larger_modulus`].
+fn smaller_modulus(a: Complex64, b: Complex64) -> f64 {
+    let square = a.norm_sqr().min(b.norm_sqr());
+    if square.is_normal() { square.sqrt() } else { modulus(a).min(modulus(b)) }
+}
+
+/// cos ∠z, dimensionless: it decreases as |∠z| grows from 0° to 180°, so it
+/// orders phases by their size, and is negative exactly where |∠z| > 90°,
+/// without an arctangent. Through ∠z itself where z is zero or not finite.
+fn phase_cosine(z: Complex64) -> f64 {
+    let size = modulus(z);
+    if size > 0.0 && size.is_finite() { z.re / size } else { z.arg().cos() }
+}
+
+/// The thermal label of a root by the cosine of the phase ∠(u_o/u_i) of
+/// its face expansions ([`phase_cosine`]): anti-phase beyond 90°.
+fn by_phase(phase_cosine: f64) -> Branch {
+    if phase_cosine < 0.0 { Branch::AntiPhase } else { Branch::InPhase }
 }
 
 /// The branch of each root of one strip, in the order given (see the module
@@ -112,11 +133,12 @@ fn phase_labels(
     thermal: impl Fn(usize) -> bool,
 ) -> Vec<Branch> {
     let mut branches = vec![Branch::Mechanical; roots.len()];
-    let face_phase = |i: usize| matrix.face_phase_deg(roots[i]);
+    let face_phase = |i: usize| phase_cosine(matrix.face_ratio(roots[i]));
     let mut thermal_roots = (0..roots.len()).filter(|&i| thermal(i));
     match (thermal_roots.next(), thermal_roots.next(), thermal_roots.next()) {
         (Some(i), Some(j), None) => {
-            let (anti, inphase) = if face_phase(i).abs() >= face_phase(j).abs() { (i, j) } else { (j, i) };
+            // The larger phase has the smaller cosine.
+            let (anti, inphase) = if face_phase(i) <= face_phase(j) { (i, j) } else { (j, i) };
             branches[anti] = Branch::AntiPhase;
             branches[inphase] = Branch::InPhase;
         }
@@ -289,6 +311,55 @@ mod tests {
 
     use super::*;
     use crate::{DEFAULT_SIGMA_RANGE, RootOptions, solve_strip};
+
+    /// The cosine orders phases as their sizes |∠z| do and is negative
+    /// exactly where |∠z| > 90°, for every quadrant, the axes, zero,
+    /// infinities and NaN.
+    #[test]
+    fn phase_cosines_order_phases_by_size() {
+        let mut points = vec![
+            Complex64::default(),
+            Complex64::new(-0.0, 1.0),
+            Complex64::new(f64::INFINITY, 1.0),
+            Complex64::new(-f64::INFINITY, f64::INFINITY),
+            Complex64::new(1e-310, -1e-310),
+            Complex64::new(-3e300, 1e300),
+        ];
+        for k in 0..72 {
+            let angle = (f64::from(k) * 5.0 + 0.3).to_radians();
+            points.push(Complex64::from_polar(2.0, angle));
+        }
+        for &z in &points {
+            let degrees = z.arg().to_degrees();
+            assert_eq!(
+                by_phase(phase_cosine(z)),
+                if degrees.abs() > 90.0 { Branch::AntiPhase } else { Branch::InPhase },
+                "{z}"
+            );
+            for &w in &points {
+                let (a, b) = (z.arg().abs(), w.arg().abs());
+                if (a - b).abs() > 1e-12 {
+                    assert_eq!(a > b, phase_cosine(z) < phase_cosine(w), "{z} vs {w}");
+                }
+            }
+        }
+        let nan = Complex64::new(f64::NAN, 1.0);
+        assert_eq!(by_phase(phase_cosine(nan)), Branch::InPhase);
+    }
+
+    /// One square root gives the moduli of the larger and the smaller
+    /// bit for bit, at every scale.
+    #[test]
+    fn larger_and_smaller_moduli_are_exact() {
+        for exponent in (-320..=308).step_by(11) {
+            let scale = 10f64.powi(exponent);
+            let (a, b) = (Complex64::new(3.0, -4.0) * scale, Complex64::new(-1.0, 2.5) * scale);
+            assert_eq!(larger_modulus(a, b), modulus(a).max(modulus(b)), "{a} {b}");
+            assert_eq!(smaller_modulus(a, b), modulus(a).min(modulus(b)), "{a} {b}");
+        }
+        let huge = Complex64::new(1e300, 1e300);
+        assert_eq!(larger_modulus(huge, Complex64::new(1.0, 0.0)), huge.norm());
+    }
 
     fn labels(params: &MechanicalParams, speed: f64, n: u32) -> Vec<(Complex64, Branch, f64)> {
         let m = CharacteristicMatrix::new(params, speed, ThermalRates::UNIT).unwrap();

@@ -33,7 +33,7 @@ pub use error::DetError;
 pub use judder_model::Branch;
 pub use labels::{MECHANICAL_CLEAR, THERMAL_CLEAR, WEAK_COUPLING, classify, continued_labels};
 pub use matrix::{CharacteristicMatrix, DIM, Evaluation};
-pub use newton::{LogDerivative, NewtonOptions, NewtonResult, Termination};
+pub use newton::{LogDerivative, NewtonOptions, NewtonResult, SquaredSize, Termination};
 pub use region::{Edge, Region};
 pub use roots::{Certificate, RootOptions, RootSet, SolveStats, find_roots, find_roots_sharing, sort_roots};
 pub use sensitivity::{

@@ -7,9 +7,10 @@ use judder_model::{MechanicalParams, ThermalRates};
 use num_complex::Complex64;
 
 use crate::DetError;
-use crate::closed_form::{DetPolynomials, SegmentPoints};
+use crate::closed_form::{DetPolynomials, NodeRotations, SegmentPoints};
 use crate::contour::{SEGMENT_ABSCISSAE, SEGMENT_NODES, segment_nodes};
 use crate::lu::{self, Dense};
+use crate::newton::SquaredSize;
 use crate::turns::sin_cos_turns;
 
 /// f'/f, infinite (not NaN) at an exact zero of f.
@@ -18,30 +19,29 @@ fn log_ratio(df: Complex64, f: Complex64) -> Complex64 {
 }
 
 /// Segment half-lengths 0.5·2^−d, d < [`DYADIC_HALVES`], whose rotations
-/// [`rotations`] keeps: the segments of a strip of height 1 bisected up to
-/// the default maximum depth.
+/// and growth factors are tabled: the segments of a strip of height 1
+/// bisected up to the default maximum depth.
 const DYADIC_HALVES: usize = 8;
 
-/// Rotations e^{2πi·h·x_j} for the abscissae x_j of the quadrature rule
-/// and the dyadic half-lengths h = 0.5·2^−d, computed once.
-static DYADIC_ROTATIONS: LazyLock<[[Complex64; SEGMENT_ABSCISSAE.len()]; DYADIC_HALVES]> =
+/// [`NodeRotations`] of the dyadic half-lengths h = 0.5·2^−d, computed once.
+static DYADIC_ROTATIONS: LazyLock<[NodeRotations; DYADIC_HALVES]> =
     LazyLock::new(|| std::array::from_fn(|d| compute_rotations(dyadic_half(d))));
 
-fn compute_rotations(half: f64) -> [Complex64; SEGMENT_ABSCISSAE.len()] {
-    SEGMENT_ABSCISSAE.map(|x| {
+fn compute_rotations(half: f64) -> NodeRotations {
+    NodeRotations::new(&SEGMENT_ABSCISSAE.map(|x| {
         let (sin, cos) = sin_cos_turns(half * x);
         Complex64::new(cos, sin)
-    })
+    }))
 }
 
-/// e^{2πi·half·x_j} for every abscissa x_j of the quadrature rule, `half`
-/// ≥ 0 (dimensionless, a segment's half-length in Im s): from a table for
-/// the dyadic lengths of a strip's bisected edges, else computed; the same
-/// values either way.
-fn rotations(half: f64) -> [Complex64; SEGMENT_ABSCISSAE.len()] {
+/// e^{2πi·half·x_j} for every abscissa x_j of the quadrature rule at the
+/// nodes of a segment, `half` ≥ 0 (dimensionless, a segment's half-length
+/// in Im s): from a table for the dyadic lengths of a strip's bisected
+/// edges, else computed; the same values either way.
+fn with_rotations<T>(half: f64, then: impl FnOnce(&NodeRotations) -> T) -> T {
     match dyadic_depth(half) {
-        Some(d) => DYADIC_ROTATIONS[d],
-        None => compute_rotations(half),
+        Some(d) => then(&DYADIC_ROTATIONS[d]),
+        None => then(&compute_rotations(half)),
     }
 }
 
@@ -308,16 +308,18 @@ impl CharacteristicMatrix {
         Evaluation { log_derivative: log_ratio(df, f), ln_det }
     }
 
-    /// ln|det A(s)| (−∞ at an exact zero) and (det A)'/det A: the real part
-    /// of [`Self::evaluate`]'s ln det A, without its phase.
-    pub fn ln_abs_and_log_derivative(&self, s: Complex64) -> (f64, Complex64) {
+    /// |det A(s)|² (in (N/m)⁶, zero exactly at a zero) and (det A)'/det A,
+    /// 1: what Newton's iteration needs, without a logarithm.
+    pub fn size_and_log_derivative(&self, s: Complex64) -> (SquaredSize, Complex64) {
         let (f, df, ln_scale) = self.scaled_det(s);
-        let ln_abs = if f == Complex64::default() {
-            f64::NEG_INFINITY
+        let square = f.norm_sqr();
+        // det A = f·c²; a square that would underflow goes into the scale.
+        let size = if square.is_normal() || f == Complex64::default() {
+            SquaredSize { factor: square, ln_scale: 4.0 * ln_scale }
         } else {
-            crate::newton::ln_modulus(f) + 2.0 * ln_scale
+            SquaredSize { factor: 1.0, ln_scale: 2.0 * f.norm().ln() + 4.0 * ln_scale }
         };
-        (ln_abs, log_ratio(df, f))
+        (size, log_ratio(df, f))
     }
 
     /// The logarithmic derivative alone, without forming ln det A: the
@@ -344,19 +346,18 @@ impl CharacteristicMatrix {
         half: Complex64,
         out: &mut [Complex64; SEGMENT_NODES],
     ) {
-        let nodes = segment_nodes(mid, half);
-        let mut points = SegmentPoints::new(&nodes);
         if half.re == 0.0 {
             let (centre, DelayScale { inv_scale: u, .. }) = self.scaled_delay(mid);
-            let turns = rotations(half.im.abs());
             // Im z = mid.im ∓ half.im·x_j: the phase −2π·Im z turns by ±2π·half.im·x_j.
-            let turns = if half.im > 0.0 { turns } else { turns.map(|r| r.conj()) };
-            points.set_delay(0, centre, u);
-            for (j, turn) in turns.iter().enumerate() {
-                points.set_delay(1 + 2 * j, centre * turn, u);
-                points.set_delay(2 + 2 * j, centre * turn.conj(), u);
-            }
-        } else if half.im == 0.0 {
+            let mut points = with_rotations(half.im.abs(), |rotations| {
+                SegmentPoints::turned(mid, half.im, centre, u, rotations)
+            });
+            self.polynomials.log_derivatives_at(&mut points, out);
+            return;
+        }
+        let nodes = segment_nodes(mid, half);
+        let mut points = SegmentPoints::new(&nodes);
+        if half.im == 0.0 {
             let (sin, cos) = sin_cos_turns(-mid.im);
             let ln_mid = self.ln_beta - TAU * mid.re;
             if let Some(growths) = growths(half.re.abs()).filter(|_| ln_mid.abs() < FACTORED_LN_LIMIT) {
@@ -555,8 +556,14 @@ impl CharacteristicMatrix {
     /// round-off. Meaningless away from a root, and NaN where the faces do
     /// not couple.
     pub fn face_phase_deg(&self, s: Complex64) -> f64 {
+        self.face_ratio(s).arg().to_degrees()
+    }
+
+    /// uₒ/uᵢ of the null vector of A at a root s, dimensionless: what
+    /// [`Self::face_phase_deg`] takes the phase of.
+    pub(crate) fn face_ratio(&self, s: Complex64) -> Complex64 {
         let (e, scale) = self.scaled_delay(s);
-        self.polynomials.face_ratio(s, e, scale.inv_scale).arg().to_degrees()
+        self.polynomials.face_ratio(s, e, scale.inv_scale)
     }
 
     /// The thermal loop factors d_i = 1 − βe^{−2πs}(1 + αv·Ki) and
@@ -718,11 +725,13 @@ mod tests {
     }
 
     /// The nodes of a segment evaluated together give the values one by
-    /// one: on segments of constant σ (up and down, of table and of other
-    /// lengths, on both sides of |βe^{−2πs}| = 1) and on segments of
-    /// constant Im s of table lengths (both directions, across
-    /// |βe^{−2πs}| = 1) to round-off; on other segments of constant Im s,
-    /// those far out in σ and slanted ones to the bit.
+    /// one to round-off (the kernel multiplies det A out in ê, see
+    /// `closed_form::DelayQuadratic`, so near a thermal root to a round-off
+    /// that grows as the root is approached): on segments of constant σ (up and
+    /// down, of table and of other lengths, on both sides of
+    /// |βe^{−2πs}| = 1), on segments of constant Im s of table lengths
+    /// (both directions, across |βe^{−2πs}| = 1) and of other lengths, far
+    /// out in σ, and slanted.
     #[test]
     fn segment_values_equal_single_values() {
         let m = CharacteristicMatrix::new(
@@ -740,23 +749,21 @@ mod tests {
             (Complex64::new(0.25, 4.5), Complex64::new(-0.25, 0.0)),
             (Complex64::new(-0.3, 4.5), Complex64::new(0.5 / 64.0, 0.0)),
         ];
-        let to_the_bit = [
+        let elsewhere = [
             (Complex64::new(0.05, 9.5), Complex64::new(-0.1, 0.0)),
             (Complex64::new(-100.0, 9.5), Complex64::new(0.5, 0.0)),
             (Complex64::new(0.0, 9.5), Complex64::new(0.3, 0.5)),
         ];
-        let cases =
-            to_round_off.iter().map(|&case| (case, false)).chain(to_the_bit.iter().map(|&case| (case, true)));
-        for ((mid, half), exact) in cases {
+        for (mid, half) in to_round_off.into_iter().chain(elsewhere) {
             let mut values = [Complex64::default(); SEGMENT_NODES];
             m.segment_log_derivatives(mid, half, &mut values);
             for (s, value) in segment_nodes(mid, half).iter().zip(&values) {
                 let single = m.log_derivative(*s);
-                if exact {
-                    assert_eq!(*value, single, "{s}");
-                } else {
-                    assert!((value - single).norm() <= 1e-13 * single.norm(), "{s}: {value} vs {single}");
-                }
+                // Absolute, on the integrand's scale 1; near a thermal root
+                // at distance d, where |f'/f| ~ 1/d, the multiplied-out
+                // form loses digits as 1/d².
+                let tolerance = 1e-14 * (1.0 + single.norm()).powi(3);
+                assert!((value - single).norm() <= tolerance, "{s}: {value} vs {single}");
             }
         }
     }

@@ -25,11 +25,33 @@ pub trait LogDerivative {
         }
     }
 
-    /// ln|f(s)| (−∞ at an exact zero) and f'(s)/f(s): what [`newton`]
-    /// needs, without the phase of ln f (an arctangent per evaluation).
-    fn ln_abs_and_log_derivative(&self, s: Complex64) -> (f64, Complex64) {
+    /// |f(s)|² (as a [`SquaredSize`]) and f'(s)/f(s): what [`newton`]
+    /// needs, without the phase of ln f. Override to save the logarithm.
+    fn size_and_log_derivative(&self, s: Complex64) -> (SquaredSize, Complex64) {
         let eval = self.evaluate(s);
-        (eval.ln_det.re, eval.log_derivative)
+        let size = if eval.ln_det.re == f64::NEG_INFINITY {
+            SquaredSize { factor: 0.0, ln_scale: 0.0 }
+        } else {
+            SquaredSize { factor: 1.0, ln_scale: 2.0 * eval.ln_det.re }
+        };
+        (size, eval.log_derivative)
+    }
+}
+
+/// A squared modulus |f|² = `factor`·e^{`ln_scale`}, dimensionless or in
+/// f's units squared: the scale carries what would over- or underflow.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SquaredSize {
+    /// Zero exactly at a zero of f.
+    pub factor: f64,
+    /// Natural logarithm of the scale.
+    pub ln_scale: f64,
+}
+
+impl SquaredSize {
+    /// ln|f| (−∞ at a zero).
+    fn ln_modulus(self) -> f64 {
+        0.5 * (self.factor.ln() + self.ln_scale)
     }
 }
 
@@ -46,8 +68,8 @@ impl LogDerivative for crate::CharacteristicMatrix {
         crate::CharacteristicMatrix::segment_log_derivatives(self, mid, half, out)
     }
 
-    fn ln_abs_and_log_derivative(&self, s: Complex64) -> (f64, Complex64) {
-        crate::CharacteristicMatrix::ln_abs_and_log_derivative(self, s)
+    fn size_and_log_derivative(&self, s: Complex64) -> (SquaredSize, Complex64) {
+        crate::CharacteristicMatrix::size_and_log_derivative(self, s)
     }
 }
 
@@ -131,19 +153,40 @@ pub(crate) fn ln_modulus(z: Complex64) -> f64 {
     if square.is_normal() { 0.5 * square.ln() } else { z.norm().ln() }
 }
 
-/// Deflated logarithmic derivative f'/f − Σ 1/(s − r_j) and deflated ln|f|.
-fn deflated(
-    (ln_abs, log_derivative): (f64, Complex64),
-    s: Complex64,
+/// Deflated logarithmic derivative f'/f − Σ 1/(s − r_j).
+fn deflated(log_derivative: Complex64, s: Complex64, known: &[Complex64]) -> Complex64 {
+    known.iter().fold(log_derivative, |deflated, &r| deflated - (s - r).inv())
+}
+
+/// |g| may grow by this factor in a step (1e-12 in ln|g|, below its
+/// round-off) and still count as not growing; squared.
+const ROUND_OFF_GROWTH_SQUARED: f64 = 1.000_000_000_002;
+
+/// Whether |g(next)| ≤ |g(s)|·e^{1e-12} for g = f/Π(s − r_j) deflated by
+/// `known`, given |f|² at both points: by the ratio of the squares, and in
+/// logarithms where that ratio over- or underflows.
+fn not_growing(
+    (next, next_size): (Complex64, SquaredSize),
+    (s, size): (Complex64, SquaredSize),
     known: &[Complex64],
-) -> (Complex64, f64) {
-    let (mut log_derivative, mut ln_abs) = (log_derivative, ln_abs);
-    for &r in known {
-        let d = s - r;
-        log_derivative -= d.inv();
-        ln_abs -= ln_modulus(d);
+) -> bool {
+    if next_size.factor == 0.0 {
+        return true;
     }
-    (log_derivative, ln_abs)
+    let mut ratio = next_size.factor / size.factor;
+    if next_size.ln_scale != size.ln_scale {
+        ratio *= (next_size.ln_scale - size.ln_scale).exp();
+    }
+    for &r in known {
+        ratio *= (s - r).norm_sqr() / (next - r).norm_sqr();
+    }
+    if ratio.is_normal() {
+        return ratio <= ROUND_OFF_GROWTH_SQUARED;
+    }
+    let ln_deflated = |z: Complex64, size: SquaredSize| {
+        known.iter().fold(size.ln_modulus(), |ln, &r| ln - ln_modulus(z - r))
+    };
+    ln_deflated(next, next_size) <= ln_deflated(s, size) + 1e-12
 }
 
 /// Damped Newton iteration s ← s − 1/(f'/f) from `start`, on f deflated by
@@ -160,7 +203,7 @@ pub fn newton<F: LogDerivative + ?Sized>(
     options: &NewtonOptions,
 ) -> NewtonResult {
     let mut s = start;
-    let mut eval = f.ln_abs_and_log_derivative(s);
+    let mut eval = f.size_and_log_derivative(s);
     let mut evaluations = 1;
     let mut previous_step = f64::INFINITY;
     let result = |root, termination, iterations, evaluations, last_step| NewtonResult {
@@ -171,10 +214,10 @@ pub fn newton<F: LogDerivative + ?Sized>(
         last_step,
     };
     for iteration in 0..options.max_iterations {
-        if eval.0 == f64::NEG_INFINITY && known.iter().all(|&r| r != s) {
+        if eval.0.factor == 0.0 && known.iter().all(|&r| r != s) {
             return result(s, Termination::Converged, iteration, evaluations, 0.0);
         }
-        let (log_derivative, ln_abs) = deflated(eval, s, known);
+        let log_derivative = deflated(eval.1, s, known);
         if !(log_derivative.re.is_finite() && log_derivative.im.is_finite())
             || log_derivative == Complex64::default()
         {
@@ -197,18 +240,17 @@ pub fn newton<F: LogDerivative + ?Sized>(
                 if region.contains(next) { Termination::Converged } else { Termination::LeftRegion };
             return result(next, termination, iteration + 1, evaluations, full_length);
         }
-        let mut next_eval = f.ln_abs_and_log_derivative(next);
+        let mut next_eval = f.size_and_log_derivative(next);
         evaluations += 1;
         for _ in 0..options.max_backtracks {
-            let (_, next_ln_abs) = deflated(next_eval, next, known);
             // Accept any decrease of |g|, and NaN-free increases below the
             // round-off level of ln|g|.
-            if next_ln_abs <= ln_abs + 1e-12 || next_eval.0 == f64::NEG_INFINITY {
+            if not_growing((next, next_eval.0), (s, eval.0), known) {
                 break;
             }
             step *= 0.5;
             next = s - step;
-            next_eval = f.ln_abs_and_log_derivative(next);
+            next_eval = f.size_and_log_derivative(next);
             evaluations += 1;
         }
         let length = modulus(step);
@@ -244,6 +286,35 @@ mod tests {
         assert_eq!(modulus(Complex64::default()), 0.0);
         assert_eq!(modulus(Complex64::new(1e300, 1e300)), 1e300f64.hypot(1e300));
         assert_eq!(modulus(Complex64::new(f64::INFINITY, 0.0)), f64::INFINITY);
+    }
+
+    /// The backtracking test by squared ratios decides as ln|g| does (away
+    /// from its round-off margin), with and without deflation, and where
+    /// the ratio over- or underflows.
+    #[test]
+    fn growth_test_by_ratios_agrees_with_logarithms() {
+        let known = [Complex64::new(0.2, 1.0), Complex64::new(-0.1, 0.9)];
+        let (s, next) = (Complex64::new(0.01, 1.02), Complex64::new(0.012, 1.019));
+        let ln_g = |z: Complex64, size: SquaredSize, known: &[Complex64]| {
+            known.iter().fold(size.ln_modulus(), |ln, &r| ln - ln_modulus(z - r))
+        };
+        for deflate in [0, 1, 2] {
+            let known = &known[..deflate];
+            for (factor, ln_scale) in
+                [(1.0, 0.0), (3.7e40, 12.0), (1e-300, -40.0), (2.0, 1400.0), (1e300, -1400.0)]
+            {
+                let size = SquaredSize { factor, ln_scale };
+                for change in [-1e3, -2.0, -1e-9, -1e-11, 1e-11, 1e-9, 0.5, 800.0] {
+                    let next_size =
+                        SquaredSize { factor: factor * 1.5, ln_scale: ln_scale + change - 1.5f64.ln() };
+                    let by_logs = ln_g(next, next_size, known) <= ln_g(s, size, known) + 1e-12;
+                    let by_ratio = not_growing((next, next_size), (s, size), known);
+                    assert_eq!(by_ratio, by_logs, "deflated by {deflate}, {size:?} → {next_size:?}");
+                }
+            }
+        }
+        let zero = SquaredSize { factor: 0.0, ln_scale: 0.0 };
+        assert!(not_growing((next, zero), (s, SquaredSize { factor: 1.0, ln_scale: 0.0 }), &known));
     }
 
     /// f(s) = (s − 1)(s − 1.00001)(s + 2i): two roots 1e-5 apart.
