@@ -18,6 +18,8 @@ use clap::{Parser, Subcommand};
 /// mimalloc, not glibc's allocator: glibc's per-thread arenas gave each
 /// unit's output buffers (its rows, its checkpoint) back to the kernel and
 /// faulted them in again, 18 700 page faults per paper sweep against 500.
+/// Without transparent huge pages (the workspace enables mimalloc's
+/// `no_thp`): the paper sweep peaks at 23–26 MB on two threads, not 64 MB.
 #[global_allocator]
 static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 

@@ -412,12 +412,12 @@ pub fn compute_unit(map: &MapPlan, unit: UnitId) -> Result<UnitResult, SweepErro
             let (a, i) = (get(Branch::AntiPhase), get(Branch::InPhase));
             for (history, root) in [(anti, a), (inphase, i)] {
                 match root {
-                    Some(s) => {
-                        history.push((speed, s));
-                        if history.len() > 2 {
-                            history.remove(0);
-                        }
+                    // The last two speeds, oldest first.
+                    Some(s) if history.len() == 2 => {
+                        history[0] = history[1];
+                        history[1] = (speed, s);
                     }
+                    Some(s) => history.push((speed, s)),
                     None => history.clear(),
                 }
             }
@@ -446,7 +446,12 @@ pub fn compute_unit(map: &MapPlan, unit: UnitId) -> Result<UnitResult, SweepErro
         RatesSpec::Fixed { .. } => Vec::new(),
         RatesSpec::Thermal { .. } => rates.iter().map(|r| [r.alpha, r.beta]).collect(),
     };
-    Ok(UnitResult { index: map.first_unit() + unit.index, cells: per_strip.concat(), rates, stats })
+    Ok(UnitResult {
+        index: map.first_unit() + unit.index,
+        cells: per_strip.into_iter().flatten().collect(),
+        rates,
+        stats,
+    })
 }
 
 #[cfg(test)]
