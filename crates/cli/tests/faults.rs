@@ -504,7 +504,9 @@ fn kill_and_resume_loop_ends_with_the_reference_bytes() {
         let resume = !store_files(&out).is_empty();
         let before = checkpoints(&out);
         let stale: Vec<String> = temporaries(&out);
-        if resume && stale.is_empty() && rng.below(3) == 0 {
+        // The first time it can be tried, then at random (the draws, and so
+        // which runs try it, depend on where earlier kills landed).
+        if resume && stale.is_empty() && (refusals == 0 || rng.below(3) == 0) {
             // Without --resume, a directory holding checkpoints is refused
             // and keeps them.
             let plain = judder(&["sweep", &sweep, "--out", s(&out), "--quiet"]);
