@@ -923,11 +923,13 @@ fn issue_10_orphan_temporary_files_are_removed_by_the_next_run() {
     let dir = tmp.path().join("out");
     let mut orphans = Vec::new();
     for (round, signal) in [Signal::Kill, Signal::Interrupt].into_iter().enumerate() {
-        // The kill must land while roots.csv is written (~50 ms); a run
-        // that got past it is simply run again.
+        // The kill must land while roots.csv is written. Every run starts
+        // over (--restart), so that this spans its grid (the units are
+        // merged as they come in); a resumed run would only format the
+        // checkpoints' rows, a window of a few milliseconds that a signal
+        // sent through `kill` can miss. A run that got past it is run again.
         for attempt in 0..4 {
-            let mode = if store_files(&dir).is_empty() { "--restart" } else { "--resume" };
-            let mut child = spawn(&["sweep", &sweep, "--out", s(&dir), "--quiet", mode]);
+            let mut child = spawn(&["sweep", &sweep, "--out", s(&dir), "--quiet", "--restart"]);
             let pid = child.id();
             let seen = watch(&mut child, &dir, 0, Target::WritingRoots(Duration::ZERO));
             if seen.exited.is_none() {
@@ -941,6 +943,7 @@ fn issue_10_orphan_temporary_files_are_removed_by_the_next_run() {
             assert!(left.iter().all(|t| temporary_pid(t) == pid), "{context}: {left:?}");
             let orphan = format!(".roots.csv.tmp-{pid}");
             if left.contains(&orphan) {
+                eprintln!("{signal:?} landed while roots.csv was written on attempt {attempt}");
                 orphans.push(orphan);
                 break;
             }
