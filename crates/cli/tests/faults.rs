@@ -124,11 +124,26 @@ impl Signal {
             // Ok also when the child has exited but is not reaped yet.
             Signal::Kill => child.kill().unwrap(),
             Signal::Interrupt => {
+                assert!(
+                    !interrupt_ignored(),
+                    "SIGINT is ignored in this process, and so in the sweeps it starts (a \
+                     non-interactive shell ignores it in commands it puts in the background): \
+                     run the tests where SIGINT is delivered"
+                );
                 let status = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
                 assert!(status.success(), "kill -INT {}", child.id());
             }
         }
     }
+}
+
+/// Whether this process ignores SIGINT (bit 1 of the SigIgn mask in
+/// /proc/self/status): its children inherit that across exec, and a sweep
+/// sent SIGINT would then run on to the end.
+fn interrupt_ignored() -> bool {
+    let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+    let mask = status.lines().find_map(|line| line.strip_prefix("SigIgn:")).map(str::trim);
+    mask.and_then(|hex| u64::from_str_radix(hex, 16).ok()).is_some_and(|mask| mask & (1 << 1) != 0)
 }
 
 /// Asserts that a stopped run either finished (exit 0) or died of `signal`,
