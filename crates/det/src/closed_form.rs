@@ -637,14 +637,12 @@ impl<S: pulp::Simd> Lanes<S> {
         Packed { re, im }
     }
 
-    /// 1, s, …, s⁶.
+    /// 1, s, …, s⁶: the first seven of [`Self::powers_to_eight`] (the two
+    /// products left unused are dropped by the optimiser once inlined).
     #[inline(always)]
     fn powers(self, s: Packed<S::f64s>) -> [Packed<S::f64s>; 7] {
-        let s2 = self.mul(s, s);
-        let s3 = self.mul(s2, s);
-        let s4 = self.mul(s2, s2);
-        let one = Packed { re: self.splat(1.0), im: self.splat(0.0) };
-        [one, s, s2, s3, s4, self.mul(s4, s), self.mul(s3, s3)]
+        let [p0, p1, p2, p3, p4, p5, p6, _, _] = self.powers_to_eight(s);
+        [p0, p1, p2, p3, p4, p5, p6]
     }
 
     /// 1, s, …, s⁸.

@@ -334,7 +334,7 @@ impl CharacteristicMatrix {
     /// constant σ (a vertical edge of a strip's contour) share the magnitude
     /// of the delay factor, and its phase at mid ± half·x_j is the phase at
     /// the midpoint turned by a rotation e^{±2πi·|half|·x_j} that depends on
-    /// the segment's length only ([`rotations`]); the nodes of a segment of
+    /// the segment's length only ([`with_rotations`]); the nodes of a segment of
     /// constant Im s share the phase, and their magnitudes are the
     /// midpoint's times a growth factor e^{±2π·|half|·x_j} ([`growths`],
     /// for the dyadic lengths of a strip's bisected edges). So a segment
