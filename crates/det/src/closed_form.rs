@@ -17,11 +17,12 @@
 //! - Pᵢ = 1 + αv·Kᵢ, Pₒ = 1 + αv·Kₒ (degree 1), K = c·p + k per contact.
 //!
 //! Δ, Aᵢ, Aₒ and B have real coefficients that depend on the parameters and
-//! ω only, so they are expanded once per operating point ([`DetPolynomials::new`])
-//! and each evaluation is the powers s², …, s⁶, four real-coefficient dot
-//! products for the values and four for the derivatives, and a few complex
-//! products. The thermal factors tᵢ, tₒ stay factored: near a thermal root
-//! they are small differences, and expanding them would lose those digits.
+//! ω only, so they are expanded once per operating point ([`DetPolynomials::new`]),
+//! together with the three that gather the derivative's terms (Gᵢ, Gₒ, H of
+//! [`Lanes::det`]), and each evaluation is the powers s², …, s⁷, eight
+//! real-coefficient dot products side by side, and a few complex products.
+//! The thermal factors tᵢ, tₒ stay factored: near a thermal root they are
+//! small differences, and expanding them would lose those digits.
 //! Only the argument-principle integrand, on contours kept away from every
 //! root, multiplies the form out in ê ([`DelayQuadratic`]: three
 //! polynomials of degrees 6 to 8 and a quadratic in ê, about a third fewer
@@ -88,87 +89,125 @@ impl WithDerivative {
         }
         Self { value, derivative }
     }
-
-    /// Value and derivative at the point whose powers 1, s, …, s⁶ are
-    /// `powers`, each term added by a fused multiply-add.
-    #[cfg(test)]
-    fn at(&self, powers: &[Complex64; 7]) -> (Complex64, Complex64) {
-        let (mut re, mut im) = (0.0_f64, 0.0_f64);
-        for (c, p) in self.value.iter().zip(powers) {
-            re = c.mul_add(p.re, re);
-            im = c.mul_add(p.im, im);
-        }
-        let (mut dre, mut dim) = (0.0_f64, 0.0_f64);
-        for (c, p) in self.derivative.iter().zip(powers) {
-            dre = c.mul_add(p.re, dre);
-            dim = c.mul_add(p.im, dim);
-        }
-        (Complex64::new(re, im), Complex64::new(dre, dim))
-    }
 }
 
-/// Lanes of [`SideBySide`]: the four polynomials, padded to the widest
-/// vector pulp dispatches to (8 f64 lanes), so that every vector width
-/// divides it.
+/// Lanes of [`SideBySide`]: its eight polynomials, the widest vector pulp
+/// dispatches to (8 f64 lanes), so that every vector width divides it.
 const SIDE_BY_SIDE_LANES: usize = 8;
 
-/// The four polynomials Δ, Aᵢ, Aₒ, B of [`DetPolynomials`] side by side:
-/// entry k holds the coefficients of sᵏ, one polynomial per lane (lanes 4..
-/// zero), so that one evaluation sums the four in vectors
-/// ([`DetPolynomials::at`]), each lane in [`WithDerivative::at`]'s order.
+/// Coefficients of a real polynomial of degree ≤ 7, lowest power first.
+type Septic = [f64; 8];
+
+/// The eight polynomials of one evaluation ([`DetPolynomials::at`]) side by
+/// side: entry k holds the coefficients of sᵏ, one polynomial per lane,
+/// Δ, Aᵢ, Aₒ, B (for det A) in lanes 0..4 and Δ', Gᵢ, Gₒ, H (for its
+/// derivative, see [`Lanes::det`]) in lanes 4..8, so that one evaluation
+/// sums the eight in vectors.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct SideBySide {
-    value: [[f64; SIDE_BY_SIDE_LANES]; 7],
-    derivative: [[f64; SIDE_BY_SIDE_LANES]; 6],
+    coefficients: [[f64; SIDE_BY_SIDE_LANES]; 8],
 }
 
 impl SideBySide {
-    fn new(polynomials: &[WithDerivative; 4]) -> Self {
-        let mut value = [[0.0; SIDE_BY_SIDE_LANES]; 7];
-        let mut derivative = [[0.0; SIDE_BY_SIDE_LANES]; 6];
-        for (lane, polynomial) in polynomials.iter().enumerate() {
-            for (k, c) in polynomial.value.iter().enumerate() {
-                value[k][lane] = *c;
-            }
-            for (k, c) in polynomial.derivative.iter().enumerate() {
-                derivative[k][lane] = *c;
-            }
-        }
-        Self { value, derivative }
+    /// From Δ, Aᵢ, Aₒ, B (in s) and Pᵢ, Pₒ = p[0] + p[1]·s.
+    fn new(polynomials: &[WithDerivative; 4], p_inner: [f64; 2], p_outer: [f64; 2]) -> Self {
+        Self::from_lanes(&Self::lanes(polynomials, p_inner, p_outer))
     }
 
-    /// Values and derivatives of the four polynomials at the point whose
-    /// powers 1, s, …, s⁶ are `powers`: (re, im) of the values, then of
-    /// the derivatives, lane by lane (lanes 0..4), summed in `simd`'s
-    /// vectors by fused multiply-adds, lowest power first. The sums are
-    /// written out term by term: as loops, the powers went through memory
-    /// in pieces and were read back whole, a stall the store buffer cannot
-    /// forward.
+    /// The eight polynomials, lane by lane: Δ, Aᵢ, Aₒ, B, Δ' and, with
+    /// q = 2πP − P₁ (dt/ds = ê·q),
+    /// Gᵢ = Δ·qₒ + Aₒ' − 2πAₒ, Gₒ = Δ·qᵢ + Aᵢ' − 2πAᵢ and
+    /// H = Aₒ·qᵢ + Aᵢ·qₒ + B' − 4πB (degree 7).
+    fn lanes(
+        [delta, a_i, a_o, b]: &[WithDerivative; 4],
+        p_inner: [f64; 2],
+        p_outer: [f64; 2],
+    ) -> [Septic; SIDE_BY_SIDE_LANES] {
+        // Σ k·(a × b) into out, lowest power first.
+        fn add_product(out: &mut Septic, k: f64, a: &[f64], b: &[f64]) {
+            for (i, x) in a.iter().enumerate() {
+                for (j, y) in b.iter().enumerate() {
+                    out[i + j] += k * (x * y);
+                }
+            }
+        }
+        let q = |p: [f64; 2]| [TAU * p[0] - p[1], TAU * p[1]];
+        let (q_i, q_o) = (q(p_inner), q(p_outer));
+        let mut lanes = [[0.0; 8]; SIDE_BY_SIDE_LANES];
+        for (lane, polynomial) in lanes.iter_mut().zip([delta, a_i, a_o, b]) {
+            lane[..7].copy_from_slice(&polynomial.value);
+        }
+        lanes[4][..6].copy_from_slice(&delta.derivative);
+        for (lane, (q, a)) in lanes[5..7].iter_mut().zip([(q_o, a_o), (q_i, a_i)]) {
+            add_product(lane, 1.0, &delta.value, &q);
+            add_product(lane, 1.0, &a.derivative, &[1.0]);
+            add_product(lane, -TAU, &a.value, &[1.0]);
+        }
+        let h = &mut lanes[7];
+        add_product(h, 1.0, &a_o.value, &q_i);
+        add_product(h, 1.0, &a_i.value, &q_o);
+        add_product(h, 1.0, &b.derivative, &[1.0]);
+        add_product(h, -2.0 * TAU, &b.value, &[1.0]);
+        lanes
+    }
+
+    fn from_lanes(polynomials: &[Septic; SIDE_BY_SIDE_LANES]) -> Self {
+        let mut coefficients = [[0.0; SIDE_BY_SIDE_LANES]; 8];
+        for (lane, polynomial) in polynomials.iter().enumerate() {
+            for (k, c) in polynomial.iter().enumerate() {
+                coefficients[k][lane] = *c;
+            }
+        }
+        Self { coefficients }
+    }
+
+    /// The eight polynomials at the point whose powers 1, s, …, s⁷ are
+    /// `powers`: the real parts lane by lane, then the imaginary parts,
+    /// summed in `simd`'s vectors as the tests' `split_dot` sums one: the even
+    /// powers and the odd powers in two chains of fused multiply-adds
+    /// (half as long as one), then their sum. The sums are written out
+    /// term by term: as loops, the powers went through memory in pieces and
+    /// were read back whole, a stall the store buffer cannot forward.
     #[inline(always)]
-    fn at<S: pulp::Simd>(&self, simd: S, powers: &[Packed<f64>; 7]) -> [[f64; SIDE_BY_SIDE_LANES]; 4] {
-        let mut sums = [[0.0; SIDE_BY_SIDE_LANES]; 4];
-        let [p0, p1, p2, p3, p4, p5, p6] = *powers;
-        // Whole vectors covering the four lanes.
-        for v in 0..4_usize.div_ceil(S::F64_LANES) {
-            let value = |k: usize| S::as_simd_f64s(&self.value[k]).0[v];
-            let derivative = |k: usize| S::as_simd_f64s(&self.derivative[k]).0[v];
-            let zero = simd.splat_f64s(0.0);
-            let (mut re, mut im, mut dre, mut dim) = (zero, zero, zero, zero);
+    fn at<S: pulp::Simd>(&self, simd: S, powers: &[Packed<f64>; 8]) -> [[f64; SIDE_BY_SIDE_LANES]; 2] {
+        let mut sums = [[0.0; SIDE_BY_SIDE_LANES]; 2];
+        // Whole vectors covering the eight lanes.
+        for v in 0..SIDE_BY_SIDE_LANES / S::F64_LANES {
+            let coefficient = |k: usize| S::as_simd_f64s(&self.coefficients[k]).0[v];
+            let splat = |k: usize| (simd.splat_f64s(powers[k].re), simd.splat_f64s(powers[k].im));
+            // s⁰ = 1 starts the even chain (1·c + 0 and 0·c + 0 are exact).
+            let (mut even_re, mut even_im) = (coefficient(0), simd.splat_f64s(0.0));
+            let (power_re, power_im) = splat(1);
+            let (mut odd_re, mut odd_im) =
+                (simd.mul_f64s(coefficient(1), power_re), simd.mul_f64s(coefficient(1), power_im));
             macro_rules! terms {
-                ($sum:ident, $part:ident, $coefficient:ident: $($k:literal $p:ident),*) => {
-                    $($sum = simd.mul_add_f64s($coefficient($k), simd.splat_f64s($p.$part), $sum);)*
-                };
+                ($($k:literal $re:ident $im:ident),*) => {$(
+                    let (power_re, power_im) = splat($k);
+                    $re = simd.mul_add_f64s(coefficient($k), power_re, $re);
+                    $im = simd.mul_add_f64s(coefficient($k), power_im, $im);
+                )*};
             }
-            terms!(re, re, value: 0 p0, 1 p1, 2 p2, 3 p3, 4 p4, 5 p5, 6 p6);
-            terms!(im, im, value: 0 p0, 1 p1, 2 p2, 3 p3, 4 p4, 5 p5, 6 p6);
-            terms!(dre, re, derivative: 0 p0, 1 p1, 2 p2, 3 p3, 4 p4, 5 p5);
-            terms!(dim, im, derivative: 0 p0, 1 p1, 2 p2, 3 p3, 4 p4, 5 p5);
-            for (row, sum) in sums.iter_mut().zip([re, im, dre, dim]) {
-                S::as_mut_simd_f64s(row).0[v] = sum;
-            }
+            terms!(2 even_re even_im, 3 odd_re odd_im, 4 even_re even_im, 5 odd_re odd_im, 6 even_re even_im, 7 odd_re odd_im);
+            S::as_mut_simd_f64s(&mut sums[0]).0[v] = simd.add_f64s(even_re, odd_re);
+            S::as_mut_simd_f64s(&mut sums[1]).0[v] = simd.add_f64s(even_im, odd_im);
         }
         sums
     }
+}
+
+/// Σ cₖ·powersₖ as [`SideBySide::at`] sums each lane: c₀ + c₂s² + c₄s⁴ +
+/// c₆s⁶ and c₁s + c₃s³ + c₅s⁵ + c₇s⁷ by fused multiply-adds, lowest power
+/// first, then their sum.
+#[cfg(test)]
+fn split_dot(coefficients: &Septic, powers: &[Complex64; 8]) -> Complex64 {
+    let (mut even_re, mut even_im) = (coefficients[0], 0.0_f64);
+    let (mut odd_re, mut odd_im) = (coefficients[1] * powers[1].re, coefficients[1] * powers[1].im);
+    for k in 2..8 {
+        let (re, im) = if k % 2 == 0 { (&mut even_re, &mut even_im) } else { (&mut odd_re, &mut odd_im) };
+        *re = coefficients[k].mul_add(powers[k].re, *re);
+        *im = coefficients[k].mul_add(powers[k].im, *im);
+    }
+    Complex64::new(even_re + odd_re, even_im + odd_im)
 }
 
 /// det A/c² = u²·Δ + u·ê·C₁ + ê²·C₂, the closed form multiplied out in the
@@ -228,7 +267,7 @@ impl DelayQuadratic {
 /// The polynomials of det A for one operating point (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct DetPolynomials {
-    /// Δ, Aᵢ, Aₒ and B side by side, for [`Self::at`].
+    /// Δ, Aᵢ, Aₒ, B, Δ', Gᵢ, Gₒ and H side by side, for [`Self::at`].
     side_by_side: SideBySide,
     /// Δ, Aᵢ, Aₒ and B one by one, for [`Self::face_ratio`] (and Δ for
     /// the nodes of a segment together).
@@ -284,7 +323,7 @@ impl DetPolynomials {
         let p_inner = [1.0 + av * m.ki, av * m.ci * omega];
         let p_outer = [1.0 + av * m.ko, av * m.co * omega];
         Self {
-            side_by_side: SideBySide::new(&polynomials),
+            side_by_side: SideBySide::new(&polynomials, p_inner, p_outer),
             one_by_one: polynomials,
             in_delay: DelayQuadratic::new(&polynomials, p_inner, p_outer),
             x_cross: WithDerivative::in_s(&x_cross, omega).value,
@@ -297,7 +336,7 @@ impl DetPolynomials {
     #[cfg(test)]
     fn with_polynomials(self, polynomials: &[WithDerivative; 4]) -> Self {
         Self {
-            side_by_side: SideBySide::new(polynomials),
+            side_by_side: SideBySide::new(polynomials, self.p_inner, self.p_outer),
             one_by_one: *polynomials,
             in_delay: DelayQuadratic::new(polynomials, self.p_inner, self.p_outer),
             ..self
@@ -305,37 +344,30 @@ impl DetPolynomials {
     }
 
     /// det A/c² and its derivative d/ds (c held constant) at s, given the
-    /// scaled delay factor ê = βe^{−2πs}/c and u = 1/c. The four
-    /// polynomials are summed side by side in vectors of the CPU's widest
-    /// kind (pulp's dispatch), each in the order of one-by-one sums, and
-    /// the rest is [`Lanes`]' arithmetic on one lane, fused multiply-adds
-    /// included (correctly rounded on every instruction set), so the bits
-    /// are the same on every machine.
-    pub(crate) fn at(&self, s: Complex64, e: Complex64, u: f64) -> (Complex64, Complex64) {
-        ARCH.dispatch(PointKernel { polynomials: self, s, e, u })
-    }
-
-    /// [`Self::at`] with the polynomials summed in `simd`'s vectors.
+    /// scaled delay factor ê = βe^{−2πs}/c and u = 1/c, with the
+    /// polynomials summed in `simd`'s vectors: inlined into a caller that
+    /// pulp dispatched to the CPU's widest instruction set. The eight
+    /// polynomials are summed side by side, each as the tests' `split_dot` sums one,
+    /// and the rest is [`Lanes`]' arithmetic on one lane, fused
+    /// multiply-adds included (correctly rounded on every instruction set),
+    /// so the bits are the same on every machine.
     #[inline(always)]
-    fn at_inlined<S: pulp::Simd>(
+    pub(crate) fn at<S: pulp::Simd>(
         &self,
         simd: S,
         s: Complex64,
         e: Complex64,
         u: f64,
     ) -> (Complex64, Complex64) {
-        // Plain loops, no closures: everything inlines into the dispatched
-        // function and keeps its instruction set (fused multiply-adds).
+        // Plain calls: everything inlines into the dispatched function and
+        // keeps its instruction set (fused multiply-adds).
         let lanes = Lanes(pulp::Scalar);
         let s = Packed { re: s.re, im: s.im };
         let powers = lanes.powers(s);
-        let [re, im, dre, dim] = self.side_by_side.at(simd, &powers);
-        let mut values = [Packed { re: 0.0, im: 0.0 }; 4];
-        let mut derivatives = values;
-        for k in 0..4 {
-            values[k] = Packed { re: re[k], im: im[k] };
-            derivatives[k] = Packed { re: dre[k], im: dim[k] };
-        }
+        let [re, im] = self.side_by_side.at(simd, &powers);
+        let lane = |k: usize| Packed { re: re[k], im: im[k] };
+        let values = [lane(0), lane(1), lane(2), lane(3)];
+        let derivatives = [lane(4), lane(5), lane(6), lane(7)];
         let (f, df) = lanes.det(self, s, Packed { re: e.re, im: e.im }, u, values, derivatives);
         (Complex64::new(f.re, f.im), Complex64::new(df.re, df.im))
     }
@@ -509,7 +541,8 @@ impl DetPolynomials {
     }
 }
 
-/// The inputs of one [`DetPolynomials::at`].
+/// The inputs of one [`DetPolynomials::at`], for the tests.
+#[cfg(test)]
 struct PointKernel<'a> {
     polynomials: &'a DetPolynomials,
     s: Complex64,
@@ -517,12 +550,13 @@ struct PointKernel<'a> {
     u: f64,
 }
 
+#[cfg(test)]
 impl pulp::WithSimd for PointKernel<'_> {
     type Output = (Complex64, Complex64);
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, simd: S) -> Self::Output {
-        self.polynomials.at_inlined(simd, self.s, self.e, self.u)
+        self.polynomials.at(simd, self.s, self.e, self.u)
     }
 }
 
@@ -572,11 +606,6 @@ impl<S: pulp::Simd> Lanes<S> {
         Packed { re: self.0.add_f64s(a.re, b.re), im: self.0.add_f64s(a.im, b.im) }
     }
 
-    #[inline(always)]
-    fn sub(self, a: Packed<S::f64s>, b: Packed<S::f64s>) -> Packed<S::f64s> {
-        Packed { re: self.0.sub_f64s(a.re, b.re), im: self.0.sub_f64s(a.im, b.im) }
-    }
-
     /// a·b, each part one product and one fused multiply-add:
     /// re = a.re·b.re − a.im·b.im rounded once after the first product.
     #[inline(always)]
@@ -588,29 +617,34 @@ impl<S: pulp::Simd> Lanes<S> {
         }
     }
 
-    /// a·x for real x.
+    /// a·b + c, each part two fused multiply-adds: re = (c.re + a.re·b.re)
+    /// − a.im·b.im and im = (c.im + a.re·b.im) + a.im·b.re, each rounded
+    /// once per step.
     #[inline(always)]
-    fn scale(self, a: Packed<S::f64s>, x: f64) -> Packed<S::f64s> {
-        let x = self.splat(x);
-        Packed { re: self.0.mul_f64s(a.re, x), im: self.0.mul_f64s(a.im, x) }
+    fn mul_add(self, a: Packed<S::f64s>, b: Packed<S::f64s>, c: Packed<S::f64s>) -> Packed<S::f64s> {
+        let simd = self.0;
+        Packed {
+            re: simd.negate_mul_add_f64s(a.im, b.im, simd.mul_add_f64s(a.re, b.re, c.re)),
+            im: simd.mul_add_f64s(a.im, b.re, simd.mul_add_f64s(a.re, b.im, c.im)),
+        }
     }
 
-    /// a + x for real x.
+    /// x − a·b for real x per lane, each part two fused multiply-adds.
     #[inline(always)]
-    fn add_real(self, a: Packed<S::f64s>, x: f64) -> Packed<S::f64s> {
-        Packed { re: self.0.add_f64s(a.re, self.splat(x)), im: a.im }
+    fn real_sub_mul(self, x: S::f64s, a: Packed<S::f64s>, b: Packed<S::f64s>) -> Packed<S::f64s> {
+        let simd = self.0;
+        let zero = self.splat(0.0);
+        Packed {
+            re: simd.mul_add_f64s(a.im, b.im, simd.negate_mul_add_f64s(a.re, b.re, x)),
+            im: simd.negate_mul_add_f64s(a.im, b.re, simd.negate_mul_add_f64s(a.re, b.im, zero)),
+        }
     }
 
-    /// a − x for real x.
+    /// a·k + x for real k and x: the real part one fused multiply-add.
     #[inline(always)]
-    fn sub_real(self, a: Packed<S::f64s>, x: f64) -> Packed<S::f64s> {
-        Packed { re: self.0.sub_f64s(a.re, self.splat(x)), im: a.im }
-    }
-
-    /// x − a for real x (num-complex: x − re, 0 − im).
-    #[inline(always)]
-    fn real_sub(self, x: S::f64s, a: Packed<S::f64s>) -> Packed<S::f64s> {
-        Packed { re: self.0.sub_f64s(x, a.re), im: self.0.sub_f64s(self.splat(0.0), a.im) }
+    fn affine(self, a: Packed<S::f64s>, k: f64, x: f64) -> Packed<S::f64s> {
+        let k = self.splat(k);
+        Packed { re: self.0.mul_add_f64s(a.re, k, self.splat(x)), im: self.0.mul_f64s(a.im, k) }
     }
 
     /// a/b (num-complex: by |b|², no scaling).
@@ -623,8 +657,7 @@ impl<S: pulp::Simd> Lanes<S> {
         Packed { re: simd.div_f64s(re, norm_sqr), im: simd.div_f64s(im, norm_sqr) }
     }
 
-    /// Σ cₖ·powersₖ, as [`WithDerivative::at`] sums it (fused
-    /// multiply-adds, lowest power first).
+    /// Σ cₖ·powersₖ by fused multiply-adds, lowest power first.
     #[inline(always)]
     fn dot(self, coefficients: &[f64], powers: &[Packed<S::f64s>]) -> Packed<S::f64s> {
         let simd = self.0;
@@ -637,22 +670,33 @@ impl<S: pulp::Simd> Lanes<S> {
         Packed { re, im }
     }
 
-    /// 1, s, …, s⁶: the first seven of [`Self::powers_to_eight`] (the two
-    /// products left unused are dropped by the optimiser once inlined).
+    /// 1, s, …, s⁷: the first eight of [`Self::powers_to_eight`] (the
+    /// product left unused is dropped by the optimiser once inlined).
     #[inline(always)]
-    fn powers(self, s: Packed<S::f64s>) -> [Packed<S::f64s>; 7] {
-        let [p0, p1, p2, p3, p4, p5, p6, _, _] = self.powers_to_eight(s);
-        [p0, p1, p2, p3, p4, p5, p6]
+    fn powers(self, s: Packed<S::f64s>) -> [Packed<S::f64s>; 8] {
+        let [p0, p1, p2, p3, p4, p5, p6, p7, _] = self.powers_to_eight(s);
+        [p0, p1, p2, p3, p4, p5, p6, p7]
     }
 
     /// 1, s, …, s⁸.
     #[inline(always)]
     fn powers_to_eight(self, s: Packed<S::f64s>) -> [Packed<S::f64s>; 9] {
-        let s2 = self.mul(s, s);
+        let s2 = self.square(s);
         let s3 = self.mul(s2, s);
-        let s4 = self.mul(s2, s2);
+        let s4 = self.square(s2);
         let one = Packed { re: self.splat(1.0), im: self.splat(0.0) };
-        [one, s, s2, s3, s4, self.mul(s4, s), self.mul(s3, s3), self.mul(s4, s3), self.mul(s4, s4)]
+        [one, s, s2, s3, s4, self.mul(s4, s), self.square(s3), self.mul(s4, s3), self.square(s4)]
+    }
+
+    /// a², two products: (re − im)(re + im) and (re + re)·im (the second
+    /// is a·a's imaginary part, bit for bit).
+    #[inline(always)]
+    fn square(self, a: Packed<S::f64s>) -> Packed<S::f64s> {
+        let simd = self.0;
+        Packed {
+            re: simd.mul_f64s(simd.sub_f64s(a.re, a.im), simd.add_f64s(a.re, a.im)),
+            im: simd.mul_f64s(simd.add_f64s(a.re, a.re), a.im),
+        }
     }
 
     /// det A/c² and its derivative d/ds (c held constant, dê/ds = −2πê)
@@ -696,7 +740,14 @@ impl<S: pulp::Simd> Lanes<S> {
     }
 
     /// det A/c² and its derivative (see the module docs) at s, given ê,
-    /// u = 1/c and the values and derivatives of Δ, Aᵢ, Aₒ, B there.
+    /// u = 1/c and the values of Δ, Aᵢ, Aₒ, B and of Δ', Gᵢ, Gₒ, H
+    /// ([`SideBySide::lanes`]) there:
+    ///
+    /// f = Δ·tᵢtₒ + ê·(Aₒtᵢ + Aᵢtₒ + ê·B),
+    /// f' = Δ'·tᵢtₒ + ê·(Gᵢtᵢ + Gₒtₒ + ê·H)
+    ///
+    /// (tᵢ = u − ê·Pᵢ and dt/ds = ê·q with q = 2πP − P₁, as dê/ds = −2πê,
+    /// gather into Gᵢ, Gₒ, H). The factors t stay factored.
     #[inline(always)]
     fn det(
         self,
@@ -705,36 +756,17 @@ impl<S: pulp::Simd> Lanes<S> {
         e: Packed<S::f64s>,
         u: S::f64s,
         [delta, a_i, a_o, b]: [Packed<S::f64s>; 4],
-        [ddelta, da_i, da_o, db]: [Packed<S::f64s>; 4],
+        [ddelta, g_i, g_o, h]: [Packed<S::f64s>; 4],
     ) -> (Packed<S::f64s>, Packed<S::f64s>) {
-        let p_i = self.add_real(self.scale(s, poly.p_inner[1]), poly.p_inner[0]);
-        let p_o = self.add_real(self.scale(s, poly.p_outer[1]), poly.p_outer[0]);
-        // t = u − ê·P and dt/ds = ê·(2πP − P') (dê/ds = −2πê).
-        let t_i = self.real_sub(u, self.mul(e, p_i));
-        let t_o = self.real_sub(u, self.mul(e, p_o));
-        let dt_i = self.mul(e, self.sub_real(self.scale(p_i, TAU), poly.p_inner[1]));
-        let dt_o = self.mul(e, self.sub_real(self.scale(p_o, TAU), poly.p_outer[1]));
+        let p_i = self.affine(s, poly.p_inner[1], poly.p_inner[0]);
+        let p_o = self.affine(s, poly.p_outer[1], poly.p_outer[0]);
+        let t_i = self.real_sub_mul(u, e, p_i);
+        let t_o = self.real_sub_mul(u, e, p_o);
         let tt = self.mul(t_i, t_o);
-        let cross = self.add(self.mul(a_o, t_i), self.mul(a_i, t_o));
-        let dcross = self.add(
-            self.add(
-                self.add(self.mul(self.sub(da_o, self.scale(a_o, TAU)), t_i), self.mul(a_o, dt_i)),
-                self.mul(self.sub(da_i, self.scale(a_i, TAU)), t_o),
-            ),
-            self.mul(a_i, dt_o),
-        );
-        let e2 = self.mul(e, e);
-        let f = self.add(self.add(self.mul(delta, tt), self.mul(e, cross)), self.mul(e2, b));
-        let df = self.add(
-            self.add(
-                self.add(
-                    self.mul(ddelta, tt),
-                    self.mul(delta, self.add(self.mul(dt_i, t_o), self.mul(t_i, dt_o))),
-                ),
-                self.mul(e, dcross),
-            ),
-            self.mul(e2, self.sub(db, self.scale(b, 2.0 * TAU))),
-        );
+        let in_delay = self.mul_add(a_i, t_o, self.mul_add(a_o, t_i, self.mul(e, b)));
+        let f = self.mul_add(e, in_delay, self.mul(delta, tt));
+        let d_in_delay = self.mul_add(g_o, t_o, self.mul_add(g_i, t_i, self.mul(e, h)));
+        let df = self.mul_add(e, d_in_delay, self.mul(ddelta, tt));
         (f, df)
     }
 }
@@ -819,7 +851,8 @@ mod tests {
         let mut worst: f64 = 0.0;
         for (j, value) in packed.iter().enumerate() {
             let e = Complex64::new(points.e.re[j], points.e.im[j]);
-            let (f, df) = polynomials.at(nodes[j], e, points.u[j]);
+            let (f, df) =
+                ARCH.dispatch(PointKernel { polynomials: &polynomials, s: nodes[j], e, u: points.u[j] });
             let single = df / f;
             worst = worst.max((value - single).norm() / single.norm());
         }
@@ -839,32 +872,43 @@ mod tests {
         assert!((c2 - (delta * p_i * p_o - a_o * p_i - a_i * p_o + b)).norm() <= 1e-14 * size);
     }
 
-    /// The four polynomials summed side by side give the bits of each
-    /// summed on its own, and a single evaluation gives the same bits on
-    /// the scalar instruction set as on the dispatched one.
+    /// The eight polynomials summed side by side give the bits of each
+    /// summed on its own, a single evaluation gives the same bits on the
+    /// scalar instruction set as on the dispatched one, and Gᵢ, Gₒ, H are
+    /// what they are defined as, from the values of Δ, Aᵢ, Aₒ, B and their
+    /// derivatives at one point.
     #[test]
     fn side_by_side_sums_give_the_bits_of_one_by_one_sums() {
         let (polynomials, nodes, points) = segment();
+        let lanes = SideBySide::lanes(&polynomials.one_by_one, polynomials.p_inner, polynomials.p_outer);
         let bits = |z: Complex64| [z.re.to_bits(), z.im.to_bits()];
         for (j, &s) in nodes.iter().enumerate() {
-            let powers = [Complex64::new(1.0, 0.0), s, s * s, s * s * s, s * s * s * s, s.powu(5), s.powu(6)];
+            let powers: [Complex64; 8] = std::array::from_fn(|k| s.powu(k as u32));
             let packed = powers.map(|p| Packed { re: p.re, im: p.im });
-            let [re, im, dre, dim] = polynomials.side_by_side.at(pulp::Scalar, &packed);
-            for (lane, polynomial) in polynomials.one_by_one.iter().enumerate() {
-                let (value, derivative) = polynomial.at(&powers);
-                assert_eq!(bits(value), bits(Complex64::new(re[lane], im[lane])), "node {j}, lane {lane}");
-                assert_eq!(
-                    bits(derivative),
-                    bits(Complex64::new(dre[lane], dim[lane])),
-                    "node {j}, lane {lane}"
-                );
+            let [re, im] = polynomials.side_by_side.at(pulp::Scalar, &packed);
+            for (lane, polynomial) in lanes.iter().enumerate() {
+                let summed = split_dot(polynomial, &powers);
+                assert_eq!(bits(summed), bits(Complex64::new(re[lane], im[lane])), "node {j}, lane {lane}");
             }
             let e = Complex64::new(points.e.re[j], points.e.im[j]);
             let kernel = PointKernel { polynomials: &polynomials, s, e, u: points.u[j] };
             let (f, df) = pulp::Simd::vectorize(pulp::Scalar, kernel);
-            let (dispatched_f, dispatched_df) = polynomials.at(s, e, points.u[j]);
+            let (dispatched_f, dispatched_df) =
+                ARCH.dispatch(PointKernel { polynomials: &polynomials, s, e, u: points.u[j] });
             assert_eq!((bits(f), bits(df)), (bits(dispatched_f), bits(dispatched_df)), "node {j}");
         }
+        let s = Complex64::new(0.03, 7.4);
+        let value =
+            |c: &[f64]| -> Complex64 { c.iter().rev().fold(Complex64::default(), |acc, &c| acc * s + c) };
+        let [delta, a_i, a_o, b] = polynomials.one_by_one.map(|p| value(&p.value));
+        let [_, da_i, da_o, db] = polynomials.one_by_one.map(|p| value(&p.derivative));
+        let q = |p: [f64; 2]| TAU * (p[0] + s * p[1]) - p[1];
+        let (q_i, q_o) = (q(polynomials.p_inner), q(polynomials.p_outer));
+        let [g_i, g_o, h] = [5, 6, 7].map(|lane| value(&lanes[lane]));
+        let size = (delta.norm() + a_i.norm() + a_o.norm() + b.norm()) * (1.0 + q_i.norm() + q_o.norm());
+        assert!((g_i - (delta * q_o + da_o - TAU * a_o)).norm() <= 1e-14 * size);
+        assert!((g_o - (delta * q_i + da_i - TAU * a_i)).norm() <= 1e-14 * size);
+        assert!((h - (a_o * q_i + a_i * q_o + db - 2.0 * TAU * b)).norm() <= 1e-14 * size);
     }
 
     #[test]

@@ -16,12 +16,14 @@ mod branch;
 mod closed_form;
 pub mod contour;
 mod error;
+mod exponential;
 mod labels;
 mod lu;
 mod matrix;
 pub mod newton;
 mod region;
 mod roots;
+mod rounding;
 mod sensitivity;
 #[cfg(test)]
 mod test_functions;

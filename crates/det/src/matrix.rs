@@ -7,13 +7,16 @@ use judder_model::{MechanicalParams, ThermalRates};
 use num_complex::Complex64;
 
 use crate::DetError;
-use crate::closed_form::{DetPolynomials, NodeRotations, SegmentPoints};
+use crate::closed_form::{ARCH, DetPolynomials, NodeRotations, SegmentPoints};
 use crate::contour::{SEGMENT_ABSCISSAE, SEGMENT_NODES, segment_nodes};
+use crate::exponential::exp;
 use crate::lu::{self, Dense};
 use crate::newton::SquaredSize;
+use crate::rounding::{Fused, Rounding, Separate};
 use crate::turns::sin_cos_turns;
 
 /// f'/f, infinite (not NaN) at an exact zero of f.
+#[inline(always)]
 fn log_ratio(df: Complex64, f: Complex64) -> Complex64 {
     if f == Complex64::default() { Complex64::new(f64::INFINITY, 0.0) } else { df / f }
 }
@@ -29,7 +32,7 @@ static DYADIC_ROTATIONS: LazyLock<[NodeRotations; DYADIC_HALVES]> =
 
 fn compute_rotations(half: f64) -> NodeRotations {
     NodeRotations::new(&SEGMENT_ABSCISSAE.map(|x| {
-        let (sin, cos) = sin_cos_turns(half * x);
+        let (sin, cos) = sin_cos_turns::<Separate>(half * x);
         Complex64::new(cos, sin)
     }))
 }
@@ -190,20 +193,22 @@ impl CharacteristicMatrix {
 
     /// The column scale c = max(1, β|e^{−2πs}|) for Re s = `sigma`, from
     /// one exponential.
-    fn delay_scale(&self, sigma: f64) -> DelayScale {
+    #[inline(always)]
+    fn delay_scale<R: Rounding>(&self, sigma: f64) -> DelayScale {
         let ln_magnitude = self.ln_beta - TAU * sigma;
         if ln_magnitude > 0.0 {
-            DelayScale { magnitude: 1.0, inv_scale: (-ln_magnitude).exp(), ln_scale: ln_magnitude }
+            DelayScale { magnitude: 1.0, inv_scale: exp::<R>(-ln_magnitude), ln_scale: ln_magnitude }
         } else {
-            DelayScale { magnitude: ln_magnitude.exp(), inv_scale: 1.0, ln_scale: 0.0 }
+            DelayScale { magnitude: exp::<R>(ln_magnitude), inv_scale: 1.0, ln_scale: 0.0 }
         }
     }
 
     /// The delay factor βe^{−2πs} divided by the column scale c, and the
     /// scale.
-    fn scaled_delay(&self, s: Complex64) -> (Complex64, DelayScale) {
-        let scale = self.delay_scale(s.re);
-        let (sin, cos) = sin_cos_turns(-s.im);
+    #[inline(always)]
+    fn scaled_delay<R: Rounding>(&self, s: Complex64) -> (Complex64, DelayScale) {
+        let scale = self.delay_scale::<R>(s.re);
+        let (sin, cos) = sin_cos_turns::<R>(-s.im);
         (Complex64::new(scale.magnitude * cos, scale.magnitude * sin), scale)
     }
 
@@ -216,7 +221,7 @@ impl CharacteristicMatrix {
         let p2 = p * p;
         let Stiffnesses { inner: ki, outer: ko } = self.stiffnesses(p);
         let av = self.rates.alpha * m.v;
-        let (e, DelayScale { inv_scale, ln_scale, .. }) = self.scaled_delay(s);
+        let (e, DelayScale { inv_scale, ln_scale, .. }) = self.scaled_delay::<Separate>(s);
         let zero = Complex64::new(0.0, 0.0);
 
         // Mechanical block: rows (10)–(12), columns x1..x3.
@@ -271,7 +276,7 @@ impl CharacteristicMatrix {
 
     /// βe^{−2πs}/c and ln c (see [`Self::scaled_matrices`]).
     pub(crate) fn scaled_delay_factor(&self, s: Complex64) -> (Complex64, f64) {
-        let (e, scale) = self.scaled_delay(s);
+        let (e, scale) = self.scaled_delay::<Separate>(s);
         (e, scale.ln_scale)
     }
 
@@ -311,22 +316,23 @@ impl CharacteristicMatrix {
     /// |det A(s)|² (in (N/m)⁶, zero exactly at a zero) and (det A)'/det A,
     /// 1: what Newton's iteration needs, without a logarithm.
     pub fn size_and_log_derivative(&self, s: Complex64) -> (SquaredSize, Complex64) {
-        let (f, df, ln_scale) = self.scaled_det(s);
-        let square = f.norm_sqr();
-        // det A = f·c²; a square that would underflow goes into the scale.
-        let size = if square.is_normal() || f == Complex64::default() {
-            SquaredSize { factor: square, ln_scale: 4.0 * ln_scale }
-        } else {
-            SquaredSize { factor: 1.0, ln_scale: 2.0 * f.norm().ln() + 4.0 * ln_scale }
-        };
-        (size, log_ratio(df, f))
+        self.at_point(s, |f, df, ln_scale| {
+            let square = f.norm_sqr();
+            // det A = f·c²; a square that would underflow goes into the scale.
+            let size = if square.is_normal() || f == Complex64::default() {
+                SquaredSize { factor: square, ln_scale: 4.0 * ln_scale }
+            } else {
+                SquaredSize { factor: 1.0, ln_scale: 2.0 * f.norm().ln() + 4.0 * ln_scale }
+            };
+            (size, log_ratio(df, f))
+        })
     }
 
     /// The logarithmic derivative alone, without forming ln det A: the
     /// integrand of the argument principle.
+    #[inline]
     pub fn log_derivative(&self, s: Complex64) -> Complex64 {
-        let (f, df, _) = self.scaled_det(s);
-        log_ratio(df, f)
+        self.at_point(s, |f, df, _| log_ratio(df, f))
     }
 
     /// [`Self::log_derivative`] at the nodes [`segment_nodes`]`(mid, half)`
@@ -347,7 +353,7 @@ impl CharacteristicMatrix {
         out: &mut [Complex64; SEGMENT_NODES],
     ) {
         if half.re == 0.0 {
-            let (centre, DelayScale { inv_scale: u, .. }) = self.scaled_delay(mid);
+            let (centre, DelayScale { inv_scale: u, .. }) = self.scaled_delay::<Separate>(mid);
             // Im z = mid.im ∓ half.im·x_j: the phase −2π·Im z turns by ±2π·half.im·x_j.
             let mut points = with_rotations(half.im.abs(), |rotations| {
                 SegmentPoints::turned(mid, half.im, centre, u, rotations)
@@ -358,14 +364,14 @@ impl CharacteristicMatrix {
         let nodes = segment_nodes(mid, half);
         let mut points = SegmentPoints::new(&nodes);
         if half.im == 0.0 {
-            let (sin, cos) = sin_cos_turns(-mid.im);
+            let (sin, cos) = sin_cos_turns::<Separate>(-mid.im);
             let ln_mid = self.ln_beta - TAU * mid.re;
             if let Some(growths) = growths(half.re.abs()).filter(|_| ln_mid.abs() < FACTORED_LN_LIMIT) {
                 // ln of the magnitude at node z is ln_mid − 2π(z − mid): the
                 // node's c = max(1, ·) and its magnitude or 1/c are
                 // e^{±ln_mid} times a tabled growth factor, not an
                 // exponential per node. Equal to delay_scale to round-off.
-                let (up, down) = (ln_mid.exp(), (-ln_mid).exp());
+                let (up, down) = (exp::<Separate>(ln_mid), exp::<Separate>(-ln_mid));
                 let mut set = |j: usize, (growth, decay): (f64, f64)| {
                     if self.ln_beta - TAU * nodes[j].re > 0.0 {
                         points.set_delay(j, Complex64::new(cos, sin), down * decay);
@@ -386,7 +392,7 @@ impl CharacteristicMatrix {
                 }
             } else {
                 for (j, z) in nodes.iter().enumerate() {
-                    let scale = self.delay_scale(z.re);
+                    let scale = self.delay_scale::<Separate>(z.re);
                     points.set_delay(
                         j,
                         Complex64::new(scale.magnitude * cos, scale.magnitude * sin),
@@ -396,7 +402,7 @@ impl CharacteristicMatrix {
             }
         } else {
             for (j, z) in nodes.iter().enumerate() {
-                let (e, scale) = self.scaled_delay(*z);
+                let (e, scale) = self.scaled_delay::<Separate>(*z);
                 points.set_delay(j, e, scale.inv_scale);
             }
         }
@@ -409,9 +415,18 @@ impl CharacteristicMatrix {
     /// vanishes; the tests check it against faer's LU of the full 5×5
     /// matrix and against the adjugate form it was expanded from.
     fn scaled_det(&self, s: Complex64) -> (Complex64, Complex64, f64) {
-        let (e, scale) = self.scaled_delay(s);
-        let (f, df) = self.polynomials.at(s, e, scale.inv_scale);
-        (f, df, scale.ln_scale)
+        self.at_point(s, |f, df, ln_scale| (f, df, ln_scale))
+    }
+
+    /// What `then` makes of [`Self::scaled_det`] at s, the delay factor,
+    /// the polynomials and `then` in one function dispatched to the CPU's
+    /// widest instruction set: the single evaluation is a chain of
+    /// dependent operations, and its pieces passed through memory between
+    /// separate functions stalled on reading back in whole what was written
+    /// in parts.
+    #[inline(always)]
+    fn at_point<R>(&self, s: Complex64, then: impl FnOnce(Complex64, Complex64, f64) -> R) -> R {
+        ARCH.dispatch(PointKernel { matrix: self, s, then })
     }
 
     /// [`Self::scaled_det`] from the entries of A₁₁ and its adjugate, as
@@ -436,7 +451,7 @@ impl CharacteristicMatrix {
         let p = s * w;
         let p2 = p * p;
         let av = self.rates.alpha * m.v;
-        let (e, DelayScale { inv_scale, ln_scale, .. }) = self.scaled_delay(s);
+        let (e, DelayScale { inv_scale, ln_scale, .. }) = self.scaled_delay::<Separate>(s);
 
         let ki = p * m.ci + m.ki;
         let ko = p * m.co + m.ko;
@@ -562,7 +577,7 @@ impl CharacteristicMatrix {
     /// uₒ/uᵢ of the null vector of A at a root s, dimensionless: what
     /// [`Self::face_phase_deg`] takes the phase of.
     pub(crate) fn face_ratio(&self, s: Complex64) -> Complex64 {
-        let (e, scale) = self.scaled_delay(s);
+        let (e, scale) = self.scaled_delay::<Separate>(s);
         self.polynomials.face_ratio(s, e, scale.inv_scale)
     }
 
@@ -575,7 +590,7 @@ impl CharacteristicMatrix {
         let Stiffnesses { inner, outer } = self.stiffnesses(p);
         let av = self.rates.alpha * self.params.v;
         let magnitude = self.rates.beta * (-TAU * s.re).exp();
-        let (sin, cos) = sin_cos_turns(-s.im);
+        let (sin, cos) = sin_cos_turns::<Separate>(-s.im);
         let e = Complex64::new(magnitude * cos, magnitude * sin);
         (1.0 - e * (inner * av + 1.0), 1.0 - e * (outer * av + 1.0))
     }
@@ -588,6 +603,24 @@ impl CharacteristicMatrix {
     /// Vibration frequency Im(s)·f of a root s, Hz.
     pub fn frequency_hz(&self, s: Complex64) -> f64 {
         s.im * self.speed_hz
+    }
+}
+
+/// The inputs of one [`CharacteristicMatrix::at_point`].
+struct PointKernel<'a, F> {
+    matrix: &'a CharacteristicMatrix,
+    s: Complex64,
+    then: F,
+}
+
+impl<R, F: FnOnce(Complex64, Complex64, f64) -> R> pulp::WithSimd for PointKernel<'_, F> {
+    type Output = R;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, simd: S) -> R {
+        let (e, scale) = self.matrix.scaled_delay::<Fused>(self.s);
+        let (f, df) = self.matrix.polynomials.at(simd, self.s, e, scale.inv_scale);
+        (self.then)(f, df, scale.ln_scale)
     }
 }
 
