@@ -74,12 +74,12 @@ pub fn rates_at_speeds(def: &SweepDefinition, speeds: &[f64]) -> Result<Vec<Ther
 /// j·[`RATE_NODE_SPACING`] ..= (j+1)·[`RATE_NODE_SPACING`] (the last one
 /// ends at the last speed), and each is interpolated on its own by
 /// [`interpolate_rates`]; a node takes the model's own run (its rates in
-/// every interval it ends), so a unit, whose first speed is a node, needs
-/// one interval. Neighbouring intervals share their end node, and
+/// every interval it ends), and a unit's speeds lie in one interval (four
+/// units to an interval). Neighbouring intervals share their end node, and
 /// the units of a map share the model's runs through
-/// [`MapPlan::thermal_runs`], so the paper grid runs the model about twice
-/// per interval instead of three times per unit. A speed's rates depend
-/// only on its interval, never on which unit, thread or shard asks.
+/// [`MapPlan::thermal_runs`], so the four units of an interval run the
+/// model once between them. A speed's rates depend only on its interval,
+/// never on which unit, thread or shard asks.
 pub fn unit_rates(map: &MapPlan, unit: usize) -> Result<Vec<ThermalRates>, SweepError> {
     let def = map.def();
     let indices = map.unit_speeds(unit);
@@ -109,6 +109,16 @@ pub fn unit_rates(map: &MapPlan, unit: usize) -> Result<Vec<ThermalRates>, Sweep
         k = taken;
     }
     Ok(rates)
+}
+
+/// The rate interval of unit `unit` (local index) of `map` in the
+/// thermal-rates mode (the index of its first speed's interval, which holds
+/// all its speeds), or `None` for fixed rates.
+pub fn rate_interval(map: &MapPlan, unit: usize) -> Option<usize> {
+    match map.def().rates() {
+        RatesSpec::Fixed { .. } => None,
+        RatesSpec::Thermal { .. } => Some(map.unit_speeds(unit).start / RATE_NODE_SPACING),
+    }
 }
 
 /// The Section 2 thermal model as a thermal-rates sweep runs it.
@@ -203,13 +213,15 @@ pub struct RateRegime {
     pub steps_per_rev: u64,
 }
 
-/// Speeds between two exact nodes of the interpolated thermal rates:
-/// [`crate::plan::SPEEDS_PER_UNIT`], so that a unit's first speed is a node
-/// and its other speeds lie in one interval, which no other unit needs
-/// (units computed side by side never wait for each other's model runs);
-/// the interval's middle is its first check point (the paper grid: about 2
-/// model runs per interval where the line through its ends holds).
-pub const RATE_NODE_SPACING: usize = crate::plan::SPEEDS_PER_UNIT;
+/// Speeds between two exact nodes of the interpolated thermal rates: four
+/// units' ([`crate::plan::SPEEDS_PER_UNIT`] speeds each), so that a unit's
+/// speeds lie in one interval. The paper grid runs the model 121 times for
+/// its 9001 speeds (177 with intervals of two units, 110 with eight; 349
+/// with one, before the jumps of [`RateRegime::steps_per_rev`] were split
+/// off). A run computes the intervals its units need before the units
+/// ([`crate::execute::execute_with`]), so that the units of an interval
+/// never wait for each other's runs.
+pub const RATE_NODE_SPACING: usize = 4 * crate::plan::SPEEDS_PER_UNIT;
 
 /// Fewest consecutive speeds whose thermal rates are interpolated (the two
 /// ends exact, checked at the middle); fewer are all exact.
@@ -217,22 +229,27 @@ pub const MIN_INTERPOLATED_REGIME: usize = 5;
 
 /// Largest relative error of α − 1 and of 1 − β accepted at a check point
 /// (the midpoints between nodes), 0.02 %: the paper grid's rates are then
-/// within 0.032 % of the model at every speed (0.021 % at 0.01 %, with 38
-/// more runs of the model: 387 against 349).
+/// within 0.016 % of the model at every speed (0.014 % at 0.01 %, with 28
+/// more runs of the model: 149 against 121).
 pub const RATE_CHECK_TOLERANCE: f64 = 2e-4;
 
 /// Halvings of a stretch of speeds whose check failed before it is split by
 /// [`RateRegime`] instead: two, which saves the split where the line missed
-/// only because the stretch was long (the paper grid, when the check was
-/// 0.01 % and intervals 63 speeds long: 383 model runs for 9001 speeds;
-/// 519 without halving, 414 with one, 381 with three).
+/// only because the stretch was long (the paper grid with intervals of 63
+/// speeds, a check at 0.01 % and no split at the jumps of the steps per
+/// revolution: 383 model runs for 9001 speeds; 519 without halving, 414
+/// with one, 381 with three; today's grid runs the model 121 times with
+/// one, two or three).
 pub const RATE_BISECTIONS: u32 = 2;
 
 /// The rates at `speeds` (ascending) from `exact`, the thermal model at one
 /// speed, with `regime` telling where it kinks ([`RateRegime`]).
 ///
-/// The model runs at both ends; between two speeds it ran at, the rates
-/// are the straight line through them (in α − 1 and 1 − β) where the model
+/// The model runs at both ends, and on both sides of every change of the
+/// steps per revolution, where the rates jump (a line across the jump
+/// would miss by half of it on one side, where the check at the middle
+/// cannot see it). Between two speeds it ran at, the rates are the
+/// straight line through them (in α − 1 and 1 − β) where the model
 /// at the middle speed agrees with that line within
 /// [`RATE_CHECK_TOLERANCE`], and then the lines through the middle on
 /// either side. Where the check fails, each half is taken the same way
@@ -282,6 +299,14 @@ where
 
     /// Fills the speeds strictly between `lo` and `hi`, where the model ran.
     fn stretch(&mut self, lo: usize, hi: usize, bisections: u32) -> Result<(), SweepError> {
+        if let Some(first) = self.steps_change(lo, hi)? {
+            // The rates jump where the steps per revolution change: each side
+            // on its own, from the model on both sides of the jump.
+            self.run_at(first - 1)?;
+            self.run_at(first)?;
+            self.stretch(lo, first - 1, bisections)?;
+            return self.stretch(first, hi, bisections);
+        }
         if hi - lo + 1 < MIN_INTERPOLATED_REGIME {
             for k in lo + 1..hi {
                 self.run_at(k)?;
@@ -313,6 +338,24 @@ where
             start = end + 1;
         }
         Ok(())
+    }
+
+    /// The first speed after `lo` whose steps per revolution differ from
+    /// `lo`'s, if one up to `hi` does (the steps per revolution fall as the
+    /// speed rises, so equal ends have equal steps between them).
+    fn steps_change(&self, lo: usize, hi: usize) -> Result<Option<usize>, SweepError> {
+        let steps = |k: usize| (self.regime)(self.speeds[k]).map(|regime| regime.steps_per_rev);
+        let at_lo = steps(lo)?;
+        if steps(hi)? == at_lo {
+            return Ok(None);
+        }
+        // steps(lo) == at_lo != steps(hi): bisect for the first change.
+        let (mut same, mut changed) = (lo, hi);
+        while changed - same > 1 {
+            let mid = (same + changed) / 2;
+            if steps(mid)? == at_lo { same = mid } else { changed = mid }
+        }
+        Ok(Some(changed))
     }
 
     /// With the model at `lo` and `hi`: whether the line through them holds
@@ -510,42 +553,46 @@ mod tests {
     /// The rates of a thermal-rates map's units come from intervals of its
     /// speed grid, so they are the same bits whichever units share a plan
     /// (and its model runs) and in whatever order they are computed; the
-    /// units share the intervals' end nodes, so that the model runs about
-    /// twice per interval; every speed stays within 0.1 % of the model.
+    /// units of an interval share its runs; every speed stays within 0.1 %
+    /// of the model.
     #[test]
     fn unit_rates_come_from_the_map_s_intervals() {
-        let text = r#"{"speed_hz": {"from": 41, "to": 42.99, "step": 0.01}, "hot_spots": {"from": 1, "to": 1},
+        let text = r#"{"speed_hz": {"from": 41, "to": 43.99, "step": 0.01}, "hot_spots": {"from": 1, "to": 1},
             "rates": {"mode": "thermal", "braking_time_s": 10, "refine": 4}}"#;
         let def = crate::parse_sweep(text, "t", std::path::Path::new(".")).unwrap();
         let shared = crate::Plan::single(def.clone());
         let map = &shared.maps()[0];
-        assert_eq!(map.units(), 4); // 200 speeds: 64, 64, 64 and 8
+        assert_eq!(map.units(), 5); // 300 speeds: 64, 64, 64, 64 and 44
+        assert_eq!((0..5).map(|unit| rate_interval(map, unit).unwrap()).collect::<Vec<_>>(), [0, 0, 0, 0, 1]);
         let mut speeds = Vec::new();
         let mut rates = Vec::new();
-        let mut alone_runs = 0;
+        let mut alone_runs = Vec::new();
         for unit in (0..map.units()).rev() {
             let alone = crate::Plan::single(def.clone());
             let own = unit_rates(&alone.maps()[0], unit).unwrap();
-            alone_runs += alone.maps()[0].thermal_runs().len();
+            alone_runs.push(alone.maps()[0].thermal_runs().len());
             let with_neighbours = unit_rates(map, unit).unwrap();
             assert_eq!(own, with_neighbours, "unit {unit}");
             speeds.splice(0..0, map.unit_speeds(unit).map(|k| def.speeds().at(k)));
             rates.splice(0..0, own);
         }
-        // Intervals 0..=64, 64..=128, 128..=192 and 192..=199, one per
-        // unit: five nodes and four first check points for 200 speeds, and
-        // the halvings of the stretches whose lines missed; alone, each
-        // unit needs only its own interval, so only the three nodes that
-        // two units share run twice.
-        assert_eq!(map.thermal_runs().len(), 20);
-        assert_eq!(alone_runs, 20 + 3);
+        // Intervals 0..=256 and 256..=299: alone, each of the first four
+        // units runs the first interval (its two ends, the two sides of the
+        // jump of the steps per revolution, 42.77 | 42.78 Hz, and the
+        // middles of the two stretches either side), the last unit the
+        // second (ends and middle); shared, the node at 256 runs once.
+        assert_eq!(map.thermal_runs().len(), 8);
+        assert_eq!(alone_runs, [3, 6, 6, 6, 6]);
+        assert_ne!(paper_regime(42.77).unwrap().steps_per_rev, paper_regime(42.78).unwrap().steps_per_rev);
+        for k in [0, 177, 178, 256, 299] {
+            assert_eq!(rates[k], paper_rates(speeds[k]).unwrap(), "{} Hz is exact", speeds[k]);
+        }
         for (&f, got) in speeds.iter().zip(&rates).step_by(7) {
             let want = paper_rates(f).unwrap();
             let relative = |got: f64, want: f64| ((got - want) / want).abs();
             assert!(relative(got.alpha - 1.0, want.alpha - 1.0) < 1e-3, "{f} Hz: {got:?} vs {want:?}");
             assert!(relative(1.0 - got.beta, 1.0 - want.beta) < 1e-3, "{f} Hz: {got:?} vs {want:?}");
         }
-        assert_eq!(rates[64], paper_rates(speeds[64]).unwrap(), "a node is exact");
         let fixed = crate::parse_sweep(
             r#"{"speed_hz": {"from": 41, "to": 41.5, "step": 0.01}, "hot_spots": {"from": 1, "to": 1}}"#,
             "t",
@@ -557,6 +604,34 @@ mod tests {
         assert_eq!(rates.len(), 51);
         assert!(rates.iter().all(|r| *r == ThermalRates { alpha: 1.0, beta: 1.0 }));
         assert!(plan.maps()[0].thermal_runs().is_empty());
+    }
+
+    /// Where the steps per revolution change, the rates jump: the model
+    /// runs on both sides, and no line crosses the jump, even one that the
+    /// check at its middle would accept (a jump of 1e-4 relative, half the
+    /// check's tolerance).
+    #[test]
+    fn rates_split_where_the_steps_per_revolution_change() {
+        let speeds: Vec<f64> = (0..64).map(|k| 40.0 + 0.01 * f64::from(k)).collect();
+        let after = |f: f64| f >= 40.195;
+        let regime =
+            |f: f64| Ok(RateRegime { complete_revolutions: 1, steps_per_rev: if after(f) { 6 } else { 12 } });
+        let rates_at = |f: f64| {
+            let alpha = 1.0 + 1e-5 * (1.0 + 1e-3 * (f - 40.0)) + if after(f) { 1e-9 } else { 0.0 };
+            Ok(ThermalRates { alpha, beta: 1.0 - 3e-6 })
+        };
+        let called = std::cell::RefCell::new(Vec::new());
+        let counted = |f: f64| {
+            called.borrow_mut().push(f);
+            rates_at(f)
+        };
+        let rates = interpolate_rates(&speeds, counted, regime).unwrap();
+        for (&f, got) in speeds.iter().zip(&rates) {
+            let want = rates_at(f).unwrap();
+            assert!((got.alpha - want.alpha).abs() <= 1e-15 && got.beta == want.beta, "{f} Hz: {got:?}");
+        }
+        let called = called.take();
+        assert!(called.contains(&speeds[19]) && called.contains(&speeds[20]), "{called:?}");
     }
 
     /// A jump between nodes fails a check point; the speeds are then taken

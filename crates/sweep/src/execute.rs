@@ -6,7 +6,7 @@ use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 use judder_results::UnitResult;
 
 use crate::SweepError;
-use crate::compute::compute_unit;
+use crate::compute::{compute_unit, rate_interval, unit_rates};
 use crate::plan::{Plan, UnitId};
 use crate::store::{Store, VerifiedUnit, unit_rows};
 
@@ -79,12 +79,44 @@ pub fn execute(
     execute_with(plan, selection, store, resume, cancel, progress, &|_, _, _, _| Ok(()))
 }
 
+/// Runs the thermal model at the speeds the thermal rates of `selection`'s
+/// units need (those without a checkpoint when resuming), one rate interval
+/// per worker at a time. The four units of an interval share its runs
+/// ([`crate::plan::MapPlan::thermal_runs`]); taken one after the other by
+/// the workers, as the units are, all but the first would wait for the
+/// runs the first started. A failed run is kept with the runs and reported by the
+/// unit that needs it; the units find every run done.
+fn prepare_rates(plan: &Plan, selection: &[UnitId], store: &Store, resume: bool, cancel: &Cancel) {
+    let mut intervals: Vec<(usize, usize, UnitId)> = selection
+        .iter()
+        .filter(|unit| {
+            !(resume && store.checkpoint_path(plan.maps()[unit.map].first_unit() + unit.index).exists())
+        })
+        .filter_map(|&unit| {
+            rate_interval(&plan.maps()[unit.map], unit.index).map(|interval| (unit.map, interval, unit))
+        })
+        .collect();
+    intervals.dedup_by_key(|&mut (map, interval, _)| (map, interval));
+    if intervals.is_empty() {
+        return;
+    }
+    let next = AtomicUsize::new(0);
+    rayon::broadcast(|_| {
+        while !cancel.is_cancelled() {
+            let Some(&(map, _, unit)) = intervals.get(next.fetch_add(1, Ordering::Relaxed)) else { return };
+            // The rates themselves are taken again, from the stored runs, by the units.
+            let _ = unit_rates(&plan.maps()[map], unit.index);
+        }
+    });
+}
+
 /// What became of a unit: its global index and the digests of its files.
 type UnitOutcome = Result<(usize, VerifiedUnit), SweepError>;
 
 /// [`execute`], handing every unit computed to `on_computed` once it is
-/// saved. The workers take the units of `selection` in order, each the
-/// next not started, so that they finish nearly in order (a merge fed by
+/// saved. The thermal model's runs come first (`prepare_rates`); then the
+/// workers take the units of `selection` in order, each the next not
+/// started, so that they finish nearly in order (a merge fed by
 /// `on_computed` then rarely waits). An error of `on_computed` ends the
 /// run like an error of the unit.
 pub fn execute_with(
@@ -119,6 +151,7 @@ pub fn execute_with(
         progress(done.fetch_add(cells, Ordering::Relaxed) + cells);
         Ok((global, digest))
     };
+    prepare_rates(plan, selection, store, resume, cancel);
     // One slot per unit of the selection, filled by whichever worker took it.
     let slots: Vec<std::sync::Mutex<Option<UnitOutcome>>> =
         selection.iter().map(|_| std::sync::Mutex::new(None)).collect();
