@@ -12,7 +12,7 @@
 //! ([`crate::rounding`]): the same bits on every instruction set either
 //! way.
 
-use crate::rounding::Rounding;
+use crate::rounding::{INTEGER_ROUNDER, Rounding};
 
 /// 2^{j/64} for j = 0..64, each correctly rounded (computed in 200-bit
 /// arithmetic).
@@ -108,12 +108,11 @@ pub(crate) fn exp<R: Rounding>(x: f64) -> f64 {
 /// [`exp`] for |x| ≤ [`REDUCTION_LIMIT`].
 #[inline(always)]
 fn reduced<R: Rounding>(x: f64) -> f64 {
-    // n = 64k + j to the nearest integer by the 1.5·2⁵² trick: the sum has
-    // unit spacing, so its low mantissa bits are n (two's complement).
-    const ROUNDER: f64 = 6_755_399_441_055_744.0;
-    let shifted = R::mul_add(x, SIXTY_FOUR_OVER_LN2, ROUNDER);
-    let n_float = shifted - ROUNDER;
-    let n = shifted.to_bits().wrapping_sub(ROUNDER.to_bits()) as i64;
+    // n = 64k + j to the nearest integer by INTEGER_ROUNDER (the low
+    // mantissa bits of the sum are n, two's complement).
+    let shifted = R::mul_add(x, SIXTY_FOUR_OVER_LN2, INTEGER_ROUNDER);
+    let n_float = shifted - INTEGER_ROUNDER;
+    let n = shifted.to_bits().wrapping_sub(INTEGER_ROUNDER.to_bits()) as i64;
     let r = R::mul_add(-n_float, LN2_OVER_64_LOW, R::mul_add(-n_float, LN2_OVER_64_HIGH, x));
     // e^r − 1 = r + r²(1/2 + r/6 + r²(1/24 + r/120)).
     let r2 = r * r;

@@ -8,6 +8,12 @@
 //! evaluation of det A) rounds once per step, and code outside (a segment's
 //! set-up, the labels) rounds twice.
 
+/// 1.5·2⁵²: x + this, for |x| < 2⁵¹, is x rounded to the nearest integer
+/// (ties to even), because sums of that size have unit spacing; the low
+/// mantissa bits of the sum are the integer, two's complement for negative
+/// ones, and the sum minus this is the integer as an f64.
+pub(crate) const INTEGER_ROUNDER: f64 = 6_755_399_441_055_744.0;
+
 /// The rounding of one step a·b + c.
 pub(crate) trait Rounding {
     /// a·b + c.

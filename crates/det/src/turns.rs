@@ -14,7 +14,7 @@
 
 use std::f64::consts::TAU;
 
-use crate::rounding::Rounding;
+use crate::rounding::{INTEGER_ROUNDER, Rounding};
 
 /// 2π − TAU (the part of 2π below f64's TAU).
 const TAU_TAIL: f64 = 2.449_293_598_294_706_4e-16;
@@ -58,13 +58,11 @@ pub(crate) fn sin_cos_turns<R: Rounding>(t: f64) -> (f64, f64) {
 /// [`sin_cos_turns`] for |t| < [`EXACT_REDUCTION_LIMIT`].
 #[inline(always)]
 fn reduced<R: Rounding>(t: f64) -> (f64, f64) {
-    // Quarter turns to the nearest integer q by the 1.5·2⁵² trick: the sum
-    // has unit spacing, so its low mantissa bits are q mod 4 (two's
-    // complement, negative q included). 4t is exact, so the sum is rounded
-    // once either way.
-    const ROUNDER: f64 = 6_755_399_441_055_744.0;
-    let shifted = R::mul_add(4.0, t, ROUNDER);
-    let quarters = shifted - ROUNDER;
+    // Quarter turns to the nearest integer q by INTEGER_ROUNDER: the low
+    // mantissa bits of the sum are q mod 4 (negative q included). 4t is
+    // exact, so the sum is rounded once either way.
+    let shifted = R::mul_add(4.0, t, INTEGER_ROUNDER);
+    let quarters = shifted - INTEGER_ROUNDER;
     let quadrant = shifted.to_bits() & 3;
     // Exact: r and t are multiples of t's ulp and |r| ≤ 1/8 ≤ |t| or r = t.
     let r = R::mul_add(-0.25, quarters, t);

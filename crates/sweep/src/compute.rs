@@ -519,6 +519,21 @@ mod tests {
         })
     }
 
+    /// [`interpolate_rates`] and the speeds it ran `exact` at, in order.
+    fn interpolate_recording(
+        speeds: &[f64],
+        exact: impl Fn(f64) -> Result<ThermalRates, SweepError>,
+        regime: impl Fn(f64) -> Result<RateRegime, SweepError>,
+    ) -> (Vec<ThermalRates>, Vec<f64>) {
+        let called = std::cell::RefCell::new(Vec::new());
+        let recorded = |f: f64| {
+            called.borrow_mut().push(f);
+            exact(f)
+        };
+        let rates = interpolate_rates(speeds, recorded, regime).unwrap();
+        (rates, called.into_inner())
+    }
+
     /// Intervals of 64 speeds of the thermal-rates paper sweep at its
     /// slowest, a middle and its fastest speeds: α − 1 and 1 − β within
     /// 0.1 % of the model at every speed, exact where the model ran, which
@@ -528,13 +543,7 @@ mod tests {
     fn interpolated_rates_follow_the_thermal_model() {
         for (first, most_calls) in [(10.0, 5), (41.0, 3), (99.37, 3)] {
             let speeds: Vec<f64> = (0..64).map(|k| first + 0.01 * f64::from(k)).collect();
-            let called = std::cell::RefCell::new(Vec::new());
-            let counted = |f: f64| {
-                called.borrow_mut().push(f);
-                paper_rates(f)
-            };
-            let rates = interpolate_rates(&speeds, counted, paper_regime).unwrap();
-            let called = called.into_inner();
+            let (rates, called) = interpolate_recording(&speeds, paper_rates, paper_regime);
             assert!(called.len() <= most_calls, "{first} Hz: {} runs of the model", called.len());
             let mut worst: f64 = 0.0;
             for (&f, got) in speeds.iter().zip(&rates) {
@@ -620,17 +629,11 @@ mod tests {
             let alpha = 1.0 + 1e-5 * (1.0 + 1e-3 * (f - 40.0)) + if after(f) { 1e-9 } else { 0.0 };
             Ok(ThermalRates { alpha, beta: 1.0 - 3e-6 })
         };
-        let called = std::cell::RefCell::new(Vec::new());
-        let counted = |f: f64| {
-            called.borrow_mut().push(f);
-            rates_at(f)
-        };
-        let rates = interpolate_rates(&speeds, counted, regime).unwrap();
+        let (rates, called) = interpolate_recording(&speeds, rates_at, regime);
         for (&f, got) in speeds.iter().zip(&rates) {
             let want = rates_at(f).unwrap();
             assert!((got.alpha - want.alpha).abs() <= 1e-15 && got.beta == want.beta, "{f} Hz: {got:?}");
         }
-        let called = called.take();
         assert!(called.contains(&speeds[19]) && called.contains(&speeds[20]), "{called:?}");
     }
 
@@ -659,27 +662,16 @@ mod tests {
         // 40.15..=40.31 Hz, whose one regime fails its check, so those 17
         // speeds are exact; 40.07, 40.27 and 40.47 Hz check the lines
         // elsewhere. Every speed right.
-        let called = std::cell::RefCell::new(Vec::new());
-        let counted = |f: f64| {
-            called.borrow_mut().push(f);
-            jumpy(f)
-        };
-        let rates = interpolate_rates(&speeds, counted, one_regime).unwrap();
+        let (rates, mut called) = interpolate_recording(&speeds, jumpy, one_regime);
         for (&f, got) in speeds.iter().zip(&rates) {
             assert_eq!(*got, jumpy(f).unwrap(), "{f} Hz");
         }
-        let mut called = called.take();
         called.sort_by(f64::total_cmp);
         let mut want: Vec<f64> = [0, 7, 47, 63].into_iter().chain(15..=31).map(|k| speeds[k]).collect();
         want.sort_by(f64::total_cmp);
         assert_eq!(called, want);
         let short = &speeds[..MIN_INTERPOLATED_REGIME - 1];
-        let calls = std::cell::Cell::new(0);
-        let counted = |f: f64| {
-            calls.set(calls.get() + 1);
-            jumpy(f)
-        };
-        interpolate_rates(short, counted, one_regime).unwrap();
-        assert_eq!(calls.get(), short.len());
+        let (_, called) = interpolate_recording(short, jumpy, one_regime);
+        assert_eq!(called.len(), short.len());
     }
 }
