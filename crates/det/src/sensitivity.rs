@@ -318,6 +318,17 @@ impl SpeedLine {
         CharacteristicMatrix::new(&self.params, f, rates)
     }
 
+    /// d(growth σω)/df along the line at its speed, 1/s per Hz, of the root
+    /// `s` there (s must be a root): zero at a smooth growth peak, and
+    /// well conditioned there, where the growth itself is flat.
+    pub fn growth_slope(&self, s: Complex64) -> Result<f64, NotDifferentiable> {
+        let derivatives = RootDerivatives::at(&self.matrix(self.speed_hz)?, s);
+        if derivatives.ill_conditioned() {
+            return Err(NotDifferentiable::IllConditioned { condition: derivatives.condition });
+        }
+        Ok(self.growth_per_hz(&derivatives))
+    }
+
     /// d(growth)/df along the line, 1/s per Hz: the speed derivative plus
     /// those through α and β.
     fn growth_per_hz(&self, derivatives: &RootDerivatives) -> f64 {

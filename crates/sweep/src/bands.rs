@@ -37,8 +37,15 @@ use crate::onedim::{brent_zero, golden_max};
 /// Band edges are refined until the bracket is below this, Hz; σ at an edge
 /// is then zero to ~1e-12.
 pub const EDGE_TOLERANCE_HZ: f64 = 1e-9;
-/// Peaks are refined to an interval of this width, Hz.
-pub const PEAK_TOLERANCE_HZ: f64 = 1e-6;
+/// Peaks are refined as zeros of the growth's slope d(σω)/df until the
+/// bracket is below this, Hz. The slope is well conditioned where the
+/// growth is flat: a search comparing growths would place the maximum only
+/// to √(ε_g/|g″|), ~1e-5 Hz for the paper's peaks.
+pub const PEAK_TOLERANCE_HZ: f64 = 1e-9;
+/// Where the slope gives no bracket (a kink: the rightmost root changes
+/// hands, or none in the σ region) peaks are refined by golden-section
+/// search on the growth to an interval of this width, Hz.
+pub const PEAK_SEARCH_TOLERANCE_HZ: f64 = 1e-6;
 
 /// One series of a hot-spot number in bands.json.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -433,20 +440,53 @@ fn refine(def: &SweepDefinition, tracks: &[Track], job: &Job, threshold: f64, se
         Job::Peak { series, a, b, c } => {
             let track = &tracks[series];
             let n = def.hot_spots()[track.strip];
+            // In the thermal-rates mode the rates, and so the slope, change
+            // their line at b.
+            let sides = |f: f64| if f <= b.f { (&a, &b) } else { (&b, &c) };
             let probe_at = |f: f64| {
-                let (left, right) = if f <= b.f { (&a, &b) } else { (&b, &c) };
+                let (left, right) = sides(f);
                 probe(def, n, track.kind, f, left, right)
             };
+            // None for the rightmost series' stand-in below the σ region
+            // (not a root) and at a nearly double root.
+            let slope = |f: f64, s: Complex64| {
+                let (left, right) = sides(f);
+                (s.re > def.sigma_range().0)
+                    .then(|| line_between(def, left, right, f).growth_slope(s).ok())
+                    .flatten()
+                    .filter(|d| d.is_finite())
+            };
+            let by_slope = || {
+                let (at_a, at_c) = (slope(a.f, a.s)?, slope(c.f, c.s)?);
+                if !(at_a > 0.0 && at_c < 0.0) {
+                    return None;
+                }
+                brent_zero(|f| slope(f, probe_at(f)?), a.f, c.f, at_a, at_c, PEAK_TOLERANCE_HZ).ok()
+            };
             let gb = growth(b.f, b.s);
+            // A zero of the slope between slopes of opposite signs is a
+            // maximum, whose growth may fall below the grid point's by
+            // round-off only (σ to ~1e-13·|s|, times ω); a maximum by
+            // comparisons must not fall below it at all.
+            let (at, allowance) = match by_slope() {
+                Some(f) => (Ok(f), 1e-13 * b.s.norm() * TAU * b.f),
+                None => (
+                    golden_max(|f| probe_at(f).map(|s| growth(f, s)), a.f, c.f, PEAK_SEARCH_TOLERANCE_HZ)
+                        .map(|(f, _)| f),
+                    0.0,
+                ),
+            };
             let mut root = None;
-            let peak = match golden_max(|f| probe_at(f).map(|s| growth(f, s)), a.f, c.f, PEAK_TOLERANCE_HZ) {
-                Ok((f, g)) if g >= gb => probe_at(f).map(|s| {
+            let peak = match at.ok().map(|f| (f, probe_at(f))) {
+                Some((f, Some(s))) if growth(f, s) >= gb - allowance => {
                     root = Some(s);
-                    Peak { speed_hz: f, growth_per_s: g, frequency_hz: s.im * f }
-                }),
+                    Some(Peak { speed_hz: f, growth_per_s: growth(f, s), frequency_hz: s.im * f })
+                }
                 // Not unimodal on the bracket: keep the grid point.
-                Ok(_) => Some(Peak { speed_hz: b.f, growth_per_s: gb, frequency_hz: b.s.im * b.f }),
-                Err(_) => None,
+                Some((_, Some(_))) => {
+                    Some(Peak { speed_hz: b.f, growth_per_s: gb, frequency_hz: b.s.im * b.f })
+                }
+                _ => None,
             };
             let derivatives = sensitivity.then(|| {
                 let (Some(p), Some(s)) = (peak, root.filter(|s| s.re > def.sigma_range().0)) else {

@@ -9,7 +9,7 @@ use judder_io::ParamsDocument;
 use sha2::{Digest, Sha256};
 
 use crate::SweepDefinition;
-use crate::bands::{EDGE_TOLERANCE_HZ, PEAK_TOLERANCE_HZ};
+use crate::bands::{EDGE_TOLERANCE_HZ, PEAK_SEARCH_TOLERANCE_HZ, PEAK_TOLERANCE_HZ};
 use crate::compute::ThermalRuns;
 
 /// Consecutive speeds per unit. Part of the result's identity (and of the
@@ -296,7 +296,7 @@ fn fingerprint(def: &SweepDefinition) -> String {
         "sigma_range": [def.sigma_range().0, def.sigma_range().1],
         "speeds_per_unit": SPEEDS_PER_UNIT,
         "root_options": format!("{:?}", RootOptions::default()),
-        "band_tolerances_hz": [EDGE_TOLERANCE_HZ, PEAK_TOLERANCE_HZ],
+        "band_tolerances_hz": [EDGE_TOLERANCE_HZ, PEAK_TOLERANCE_HZ, PEAK_SEARCH_TOLERANCE_HZ],
     });
     if matches!(def.rates(), crate::RatesSpec::Thermal { .. }) {
         canonical["rates_interpolation"] = serde_json::json!({

@@ -45,7 +45,7 @@ fn fig_6_peaks() {
     let rightmost10 = report.bands.bands.iter().find(|b| b.hot_spots == 10 && b.branch == RIGHTMOST).unwrap();
     let verdict_peak = rightmost10.peak.unwrap();
     assert!((verdict_peak.growth_per_s - peak10.growth_per_s).abs() < 1e-9, "{verdict_peak:?} vs {peak10:?}");
-    assert!((verdict_peak.speed_hz - peak10.speed_hz).abs() < 1e-5, "{verdict_peak:?} vs {peak10:?}");
+    assert!((verdict_peak.speed_hz - peak10.speed_hz).abs() < 1e-9, "{verdict_peak:?} vs {peak10:?}");
     assert!((peak10.speed_hz - 41.39).abs() <= 0.01, "{peak10:?}");
     assert!((peak10.frequency_hz - 413.9).abs() <= 0.5, "{peak10:?}");
     assert!(peak10.growth_per_s > 0.0);

@@ -7,12 +7,13 @@ mod common;
 use std::path::Path;
 
 use common::{assert_verdicts_consistent, options, rows, run_checked, sweep};
-use judder_det::{Branch, CharacteristicMatrix, RootOptions, solve_strip};
+use judder_det::{Branch, CharacteristicMatrix, RootOptions, SpeedLine, solve_strip};
 use judder_model::ThermalRates;
 use judder_results::{BandsFile, RIGHTMOST};
 use judder_sweep::compute::compute_unit;
 use judder_sweep::store::unit_rows;
 use judder_sweep::{Plan, Store, SweepDefinition, UnitId, run_sweep};
+use num_complex::Complex64;
 
 fn read(dir: &Path, name: &str) -> String {
     std::fs::read_to_string(dir.join(name)).unwrap()
@@ -147,9 +148,9 @@ fn save_first_unit(def: &SweepDefinition, out: &Path) {
     Store::in_dir(out).save(&plan, unit, &result, &rows, count).unwrap();
 }
 
-/// σ of a series ("anti-phase", "in-phase" or "rightmost") at a speed, by
-/// a cold solve.
-fn sigma_at(def: &SweepDefinition, rates: ThermalRates, n: u32, series: &str, speed: f64) -> f64 {
+/// The root of a series ("anti-phase", "in-phase" or "rightmost") at a
+/// speed, by a cold solve.
+fn root_at(def: &SweepDefinition, rates: ThermalRates, n: u32, series: &str, speed: f64) -> Complex64 {
     let m = CharacteristicMatrix::new(&def.params().mechanical, speed, rates).unwrap();
     let strip = solve_strip(&m, n, def.sigma_range(), &[], &RootOptions::default()).unwrap();
     let root = if series == RIGHTMOST {
@@ -157,7 +158,25 @@ fn sigma_at(def: &SweepDefinition, rates: ThermalRates, n: u32, series: &str, sp
     } else {
         strip.branch(Branch::from_name(series).unwrap())
     };
-    root.unwrap_or_else(|| panic!("{series} at {speed} Hz, N = {n}")).s.re
+    root.unwrap_or_else(|| panic!("{series} at {speed} Hz, N = {n}")).s
+}
+
+fn sigma_at(def: &SweepDefinition, rates: ThermalRates, n: u32, series: &str, speed: f64) -> f64 {
+    root_at(def, rates, n, series, speed).re
+}
+
+/// How far, Hz, the maximum of a series' growth lies from `speed`: the
+/// growth's slope there (from the cold-solved root's analytic derivative)
+/// over its curvature (the difference of the slopes 1e-3 Hz either side).
+fn distance_to_maximum(def: &SweepDefinition, rates: ThermalRates, n: u32, series: &str, speed: f64) -> f64 {
+    let slope = |f: f64| {
+        let line = SpeedLine::fixed(def.params().mechanical, f, rates);
+        line.growth_slope(root_at(def, rates, n, series, f)).unwrap()
+    };
+    let h = 1e-3;
+    let curvature = (slope(speed + h) - slope(speed - h)) / (2.0 * h);
+    assert!(curvature < 0.0, "N = {n} {series}: not a maximum at {speed} Hz");
+    -slope(speed) / curvature
 }
 
 fn check_edges_and_peaks(def: &SweepDefinition, dir: &Path, rates: ThermalRates) -> usize {
@@ -183,6 +202,15 @@ fn check_edges_and_peaks(def: &SweepDefinition, dir: &Path, rates: ThermalRates)
             assert!((g(peak.speed_hz) - peak.growth_per_s).abs() < 1e-9);
             assert!(
                 g(peak.speed_hz - 1e-3) < peak.growth_per_s && g(peak.speed_hz + 1e-3) < peak.growth_per_s
+            );
+            // Where the growth is flat, to far better than comparisons of
+            // growths could place it (~1e-5 Hz).
+            let off = distance_to_maximum(def, rates, band.hot_spots, &band.branch, peak.speed_hz);
+            assert!(
+                off.abs() < 1e-9,
+                "N = {} {}: the maximum is {off:e} Hz from {peak:?}",
+                band.hot_spots,
+                band.branch
             );
         }
     }
