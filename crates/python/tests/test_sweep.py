@@ -113,16 +113,29 @@ SLOW_SWEEP = {
 }
 
 
+def interrupt_at_first_checkpoint(out, stop):
+    """Ctrl-C (SIGINT to this process) as soon as a unit's checkpoint is in
+    out/.partial: mid-sweep however fast the machine (the paper sweep takes
+    a fraction of a second, its 141 units a few milliseconds each)."""
+    while not stop.is_set():
+        if any((out / ".partial").glob("unit-*.ckpt")):
+            os.kill(os.getpid(), signal.SIGINT)
+            return
+        time.sleep(0.0005)
+
+
 def test_ctrl_c_interrupts_a_sweep_cleanly_and_it_resumes(tmp_path):
     out = tmp_path / "slow"
-    timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
+    stop = threading.Event()
+    watcher = threading.Thread(target=interrupt_at_first_checkpoint, args=(out, stop))
     started = time.monotonic()
-    timer.start()
+    watcher.start()
     try:
         with pytest.raises(KeyboardInterrupt):
             judder.sweep(SLOW_SWEEP, out=out, threads=2)
     finally:
-        timer.cancel()
+        stop.set()
+        watcher.join()
     stopped = time.monotonic() - started
     assert stopped < 5, stopped
     checkpoints = list((out / ".partial").glob("*"))
