@@ -226,6 +226,42 @@ fn band_edges_are_zeros_of_sigma_and_peaks_are_maxima() {
     assert!(edges > 0, "the resonance grid crosses stability boundaries");
 }
 
+/// A peak's speed does not depend on the grid that found it: a grid
+/// shifted by 0.021 Hz and twice as coarse brackets every maximum
+/// differently, and the refined peaks agree to 5e-9 Hz (comparing growths,
+/// they moved by up to 2e-5 Hz between two grids of the paper sweep).
+#[test]
+fn peaks_do_not_depend_on_the_grid() {
+    let grid = r#"{"name": "grid", "speed_hz": {"from": 36, "to": 48, "step": 0.05},
+        "hot_spots": {"from": 9, "to": 11}}"#;
+    let shifted = r#"{"name": "shifted", "speed_hz": {"from": 36.021, "to": 47.99, "step": 0.1},
+        "hot_spots": {"from": 9, "to": 11}}"#;
+    let (one, two) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    let on_grid = run_checked(&sweep(grid), one.path(), 2);
+    let off_grid = run_checked(&sweep(shifted), two.path(), 2);
+    let mut paired = 0;
+    for band in &on_grid.bands {
+        let other =
+            off_grid.bands.iter().find(|b| b.hot_spots == band.hot_spots && b.branch == band.branch).unwrap();
+        for peak in &band.peaks {
+            let nearest = other
+                .peaks
+                .iter()
+                .map(|p| p.speed_hz - peak.speed_hz)
+                .min_by(|a, b| a.abs().total_cmp(&b.abs()));
+            let Some(shift) = nearest.filter(|d| d.abs() < 0.01) else { continue };
+            assert!(
+                shift.abs() < 1e-8,
+                "N = {} {}: {peak:?} moved {shift:e} Hz",
+                band.hot_spots,
+                band.branch
+            );
+            paired += 1;
+        }
+    }
+    assert!(paired >= 6, "{paired} peaks found on both grids");
+}
+
 #[test]
 fn asymmetric_pads_and_rates_off_one() {
     let text = r#"{"name": "asym", "params": {"mechanical": {"ci": 80.0, "co": 40.0, "ki": 7.5e6, "ko": 5.5e6}},
