@@ -251,7 +251,7 @@ fn peaks_do_not_depend_on_the_grid() {
                 .min_by(|a, b| a.abs().total_cmp(&b.abs()));
             let Some(shift) = nearest.filter(|d| d.abs() < 0.01) else { continue };
             assert!(
-                shift.abs() < 1e-8,
+                shift.abs() < 5e-9,
                 "N = {} {}: {peak:?} moved {shift:e} Hz",
                 band.hot_spots,
                 band.branch
