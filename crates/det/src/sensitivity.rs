@@ -322,11 +322,7 @@ impl SpeedLine {
     /// `s` there (s must be a root): zero at a smooth growth peak, and
     /// well conditioned there, where the growth itself is flat.
     pub fn growth_slope(&self, s: Complex64) -> Result<f64, NotDifferentiable> {
-        let derivatives = RootDerivatives::at(&self.matrix(self.speed_hz)?, s);
-        if derivatives.ill_conditioned() {
-            return Err(NotDifferentiable::IllConditioned { condition: derivatives.condition });
-        }
-        Ok(self.growth_per_hz(&derivatives))
+        Ok(self.growth_per_hz(&conditioned_derivatives(&self.matrix(self.speed_hz)?, s)?))
     }
 
     /// d(growth)/df along the line, 1/s per Hz: the speed derivative plus
@@ -363,6 +359,18 @@ pub enum NotDifferentiable {
     /// The operating point is not valid.
     #[error(transparent)]
     Point(#[from] DetError),
+}
+
+/// [`RootDerivatives::at`], unless the root is nearly double.
+fn conditioned_derivatives(
+    matrix: &CharacteristicMatrix,
+    s: Complex64,
+) -> Result<RootDerivatives, NotDifferentiable> {
+    let derivatives = RootDerivatives::at(matrix, s);
+    if derivatives.ill_conditioned() {
+        return Err(NotDifferentiable::IllConditioned { condition: derivatives.condition });
+    }
+    Ok(derivatives)
 }
 
 /// The root of `matrix` near `hint` by Newton's method, if it converges
@@ -403,11 +411,7 @@ pub fn level_speed_derivatives(
     s: Complex64,
     parameters: &[Parameter],
 ) -> Result<LevelSpeedDerivatives, NotDifferentiable> {
-    let matrix = line.matrix(line.speed_hz)?;
-    let derivatives = RootDerivatives::at(&matrix, s);
-    if derivatives.ill_conditioned() {
-        return Err(NotDifferentiable::IllConditioned { condition: derivatives.condition });
-    }
+    let derivatives = conditioned_derivatives(&line.matrix(line.speed_hz)?, s)?;
     let along = line.growth_per_hz(&derivatives);
     let out: Vec<f64> = parameters.iter().map(|&p| -derivatives.growth_and_frequency(p).0 / along).collect();
     if along == 0.0 || out.iter().any(|d| !d.is_finite()) {
@@ -435,11 +439,7 @@ pub fn peak_derivatives(
     parameters: &[Parameter],
 ) -> Result<PeakDerivatives, NotDifferentiable> {
     let f = line.speed_hz;
-    let matrix = line.matrix(f)?;
-    let centre = RootDerivatives::at(&matrix, s);
-    if centre.ill_conditioned() {
-        return Err(NotDifferentiable::IllConditioned { condition: centre.condition });
-    }
+    let centre = conditioned_derivatives(&line.matrix(f)?, s)?;
     let h = PEAK_SPEED_STEP * f;
     let ds_df = centre.ds(Parameter::SpeedHz);
     let mut sides: [(f64, Vec<f64>); 2] = Default::default();
@@ -447,10 +447,7 @@ pub fn peak_derivatives(
         let at = f + sign * h;
         let matrix = line.matrix(at)?;
         let root = follow_root(&matrix, s + ds_df * (sign * h)).ok_or(NotDifferentiable::Lost)?;
-        let derivatives = RootDerivatives::at(&matrix, root);
-        if derivatives.ill_conditioned() {
-            return Err(NotDifferentiable::IllConditioned { condition: derivatives.condition });
-        }
+        let derivatives = conditioned_derivatives(&matrix, root)?;
         *side = (
             line.growth_per_hz(&derivatives),
             parameters.iter().map(|&p| derivatives.growth_and_frequency(p).0).collect(),
